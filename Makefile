@@ -1,0 +1,49 @@
+# perceptive_mpc: `make demo`, `make test`, `make bench`. Release by default.
+SHELL := /bin/bash
+.DEFAULT_GOAL := demo
+
+# catkin needs Debian's python3 (catkin_pkg, empy); a pyenv shim earlier in PATH would shadow it.
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+export PYTHONNOUSERSITE := 1
+JOBS ?= 2
+# colcon's make gets its own -j (the outer make's jobserver is not passed through colcon).
+COLCON := env -u MAKEFLAGS -u MFLAGS MAKEFLAGS=-j$(JOBS) colcon
+export CCACHE_DIR ?= $(HOME)/.cache/perceptive_mpc/ccache
+
+BUILD_TYPE ?= Release
+PMPC_CACHE_DIR ?= $(HOME)/.cache/perceptive_mpc
+ROBOT_DATA_DIR := $(PMPC_CACHE_DIR)/example-robot-data-6.0.0
+PMPC := install/perceptive_mpc/lib/perceptive_mpc/pmpc
+COLCON_CMAKE_ARGS := -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+	-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCATKIN_ENABLE_TESTING=ON \
+	-DPMPC_ROBOT_DATA_DIR=$(ROBOT_DATA_DIR)
+
+.PHONY: setup build demo test bench format clean
+
+setup:
+	PMPC_CACHE_DIR=$(PMPC_CACHE_DIR) scripts/setup.sh
+
+build: setup
+	$(COLCON) build --event-handlers console_cohesion+ --cmake-args $(COLCON_CMAKE_ARGS)
+
+demo: build
+	$(PMPC) model
+
+test: build
+	rm -rf build/perceptive_mpc/test_results
+	$(COLCON) test --event-handlers console_cohesion+ --return-code-on-test-failure || true
+	@$(COLCON) test-result --all > /dev/null || true
+	@scripts/test_summary.py build/perceptive_mpc/test_results
+
+bench: build
+	$(PMPC) bench model
+	@for b in qp mpc wbc sim sdf perception; do \
+	  if $(PMPC) help bench $$b > /dev/null 2>&1; then $(PMPC) bench $$b; fi; \
+	done
+
+format:
+	find include src ocs2_core perception wbc sim_ode test -name '*.h' -o -name '*.cpp' 2>/dev/null \
+	  | xargs -r clang-format -i
+
+clean:
+	rm -rf build install log

@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>perceptive_mpc</name>
+  <version>0.1.0</version>
+  <description>
+    Perceptive nonlinear MPC locomotion stack for the quadruped ANYmal C:
+    switched-system optimal control (SLQ, multiple-shooting SQP), perception,
+    whole-body control, ODE simulation and ROS 1 nodes.
+  </description>
+  <maintainer email="dev@perceptive-mpc.invalid">perceptive_mpc developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>eigen</depend>
+  <depend>urdfdom</depend>
+  <depend>yaml-cpp</depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
+  <depend>libode-dev</depend>
+  <depend>suitesparse</depend>
+
+  <test_depend>gtest</test_depend>
+</package>
