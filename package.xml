@@ -18,6 +18,9 @@
   <build_depend>nlohmann-json3-dev</build_depend>
   <depend>libode-dev</depend>
   <depend>suitesparse</depend>
+  <!-- perception -->
+  <depend>libopencv-dev</depend>
+  <depend>libpcl-dev</depend>
 
   <test_depend>gtest</test_depend>
 </package>

@@ -1,0 +1,22 @@
+# pmpc_perception: point clouds -> elevation map -> steppability, planes, convex regions, SDF,
+# torso layer (thesis section 6.3 and Appendix 6.9). No ROS. OpenCV and PCL stay private
+# (only .cpp files and the dedicated point-cloud header include them).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+set(PMPC_PERCEPTION_SOURCES
+  perception/src/elevation_map.cpp
+  perception/src/png_terrain.cpp
+  perception/src/map_filters.cpp
+  perception/src/plane_fit.cpp
+  perception/src/steppability.cpp)
+
+pmpc_add_library(pmpc_perception
+  SOURCES ${PMPC_PERCEPTION_SOURCES}
+  INCLUDE_DIRS $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/perception/include>
+  PUBLIC_LIBS Eigen3::Eigen
+  PRIVATE_LIBS ${OpenCV_LIBS})
+target_include_directories(pmpc_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+pmpc_add_gtest(test_perception_map
+  SOURCES test/perception/test_elevation_map.cpp
+  LIBS pmpc_perception)

@@ -1,0 +1,17 @@
+#pragma once
+
+#include "pmpc_perception/grid_geometry.h"
+
+namespace pmpc::perception {
+
+/// Inpainting of section 6.3.1: every connected hole of NaN cells (4-connected) is filled with the
+/// minimum height found on its border (the valid cells 8-adjacent to the hole). A map without any
+/// valid cell is left unchanged (all NaN). Returns the number of cells filled.
+int inpaintWithBorderMinimum(Layer& height);
+
+/// 3x3 median filter (section 6.3.1). Border cells use the cells of the window that lie inside the
+/// map; NaN cells of the window are ignored, a window without valid cells gives NaN.
+/// `out` may not alias `in`.
+void medianFilter3x3(const Layer& in, Layer& out);
+
+}  // namespace pmpc::perception

@@ -1,0 +1,93 @@
+#include "pmpc_perception/map_filters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace pmpc::perception {
+
+int inpaintWithBorderMinimum(Layer& height) {
+  const int rows = static_cast<int>(height.rows());
+  const int cols = static_cast<int>(height.cols());
+  std::vector<int> holeLabel(static_cast<std::size_t>(rows) * cols, -1);
+  std::vector<int> stack;
+  std::vector<int> holeCells;
+  int filled = 0;
+  int label = 0;
+  for (int start = 0; start < rows * cols; ++start) {
+    if (std::isfinite(height.data()[start]) || holeLabel[start] >= 0) {
+      continue;
+    }
+    // Flood-fill one 4-connected hole, tracking the minimum valid height on its 8-border.
+    float borderMin = std::numeric_limits<float>::infinity();
+    holeCells.clear();
+    stack.assign(1, start);
+    holeLabel[start] = label;
+    while (!stack.empty()) {
+      const int k = stack.back();
+      stack.pop_back();
+      holeCells.push_back(k);
+      const int i = k / cols;
+      const int j = k % cols;
+      for (int di = -1; di <= 1; ++di) {
+        for (int dj = -1; dj <= 1; ++dj) {
+          const int ni = i + di;
+          const int nj = j + dj;
+          if ((di == 0 && dj == 0) || ni < 0 || ni >= rows || nj < 0 || nj >= cols) {
+            continue;
+          }
+          const int n = ni * cols + nj;
+          const float h = height.data()[n];
+          if (std::isfinite(h)) {
+            borderMin = std::min(borderMin, h);
+          } else if ((di == 0 || dj == 0) && holeLabel[n] < 0) {
+            holeLabel[n] = label;
+            stack.push_back(n);
+          }
+        }
+      }
+    }
+    ++label;
+    if (std::isfinite(borderMin)) {
+      for (const int k : holeCells) {
+        height.data()[k] = borderMin;
+      }
+      filled += static_cast<int>(holeCells.size());
+    }
+  }
+  return filled;
+}
+
+void medianFilter3x3(const Layer& in, Layer& out) {
+  const int rows = static_cast<int>(in.rows());
+  const int cols = static_cast<int>(in.cols());
+  out.resize(rows, cols);
+  float window[9];
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) {
+      int n = 0;
+      for (int ni = std::max(0, i - 1); ni <= std::min(rows - 1, i + 1); ++ni) {
+        for (int nj = std::max(0, j - 1); nj <= std::min(cols - 1, j + 1); ++nj) {
+          const float h = in(ni, nj);
+          if (std::isfinite(h)) {
+            window[n++] = h;
+          }
+        }
+      }
+      if (n == 0) {
+        out(i, j) = std::numeric_limits<float>::quiet_NaN();
+        continue;
+      }
+      // Median of an even count: mean of the two middle values.
+      std::nth_element(window, window + n / 2, window + n);
+      float median = window[n / 2];
+      if (n % 2 == 0) {
+        median = 0.5F * (median + *std::max_element(window, window + n / 2));
+      }
+      out(i, j) = median;
+    }
+  }
+}
+
+}  // namespace pmpc::perception
