@@ -1,0 +1,41 @@
+#pragma once
+
+#include <string>
+
+#include "ocs2_core/core/approximation.h"
+#include "ocs2_core/dynamics/system_dynamics.h"
+
+namespace ocs2 {
+
+/// Explicit Runge-Kutta scheme used for the zero-order-hold discretization (6.26).
+/// RK2 is Heun's method (the thesis uses an explicit second-order scheme), RK4 the classic one.
+enum class IntegratorType { Euler, RK2, RK4 };
+IntegratorType integratorFromString(const std::string& name);
+std::string toString(IntegratorType type);
+
+/// Scratch space of the discretization; one per thread. Sized on first use, reused afterwards.
+struct DiscretizationWorkspace {
+  vector_t k[4];
+  vector_t xStage;
+  VectorFunctionLinearApproximation stage;
+  matrix_t dkdx[4];
+  matrix_t dkdu[4];
+  matrix_t dxStagedx;
+  matrix_t dxStagedu;
+};
+
+/// x_{k+1} = f^d(x_k, u_k) = x_k + integral_{t}^{t+dt} f(x(tau), u_k, tau) dtau   (6.26),
+/// approximated by one step of `integrator` (zero-order hold on u).
+void discreteFlow(const SystemDynamics& dynamics, IntegratorType integrator, const StageInfo& info,
+                  scalar_t dt, const vector_t& x, const vector_t& u, DiscretizationWorkspace& ws,
+                  vector_t& xNext);
+
+/// Same map with its sensitivities: out.f = x_{k+1}, out.dfdx = A_k = dx_{k+1}/dx_k,
+/// out.dfdu = B_k = dx_{k+1}/du_k, obtained by differentiating every Runge-Kutta stage
+/// (exact derivatives of the discrete map, not of the continuous flow).
+void discreteFlowLinearization(const SystemDynamics& dynamics, IntegratorType integrator,
+                               const StageInfo& info, scalar_t dt, const vector_t& x,
+                               const vector_t& u, DiscretizationWorkspace& ws,
+                               VectorFunctionLinearApproximation& out);
+
+}  // namespace ocs2

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ocs2_core/qp/ocp_qp.h"
+
+namespace ocs2 {
+
+/// Outcome of a QP solve; failure is data, never an exception.
+struct QpStatus {
+  bool success = true;
+  int iterations = 0;  ///< interior-point iterations (0 for a plain Riccati solve)
+  std::string message;
+};
+
+/// Backward Riccati recursion + forward pass for the equality-only OcpQp (inequality rows are
+/// ignored here; see InteriorPointSolver). Stage Hessians are factorized with the "square-root"
+/// variant where P_{k+1} is positive definite (P = L L': H = [R S;S' Q] + (L'[B A])'(L'[B A])
+/// by a symmetric rank update, then one in-place Cholesky of H gives L_u, L_xu and L_k), and the
+/// classical variant (H += [B A]'P[B A]) otherwise, e.g. for a p.s.d. terminal weight.
+///
+/// All storage is allocated by the constructor (or resize) for one OcpQpDims; solve() performs
+/// no heap allocation. Not thread-safe: one solver per thread.
+class RiccatiSolver {
+ public:
+  RiccatiSolver() = default;
+  explicit RiccatiSolver(const OcpQpDims& dims) { resize(dims); }
+  void resize(const OcpQpDims& dims);
+  const OcpQpDims& dims() const { return dims_; }
+
+  /// factorize() + backSubstitute(). solution must be sized for dims (OcpQpSolution::resize).
+  QpStatus solve(const OcpQp& qp, OcpQpSolution& solution);
+
+  /// Hessian pass: uses A, B, Q, R, S only. Fails if some R_k + B'P B is not p.d.
+  QpStatus factorize(const OcpQp& qp);
+  /// Vector pass + forward rollout with the last factorization: uses b, q, r, x0. Fills x, u,
+  /// lambda of `solution`, and the feedforward and value-gradient terms.
+  void backSubstitute(const OcpQp& qp, OcpQpSolution& solution);
+
+  /// Results of the last solve: u_k = K_k x_k + k_k, V_k(x) = 1/2 x'P_k x + p_k'x + const.
+  const matrix_t& gain(int k) const { return K_[k]; }
+  const vector_t& feedforward(int k) const { return kff_[k]; }
+  const matrix_t& valueHessian(int k) const { return P_[k]; }
+  const vector_t& valueGradient(int k) const { return p_[k]; }
+
+ private:
+  OcpQpDims dims_;
+  std::vector<matrix_t> H_;  ///< per stage (nu+nx)^2: [R S';S Q] + ..., then its factor
+  std::vector<matrix_t> P_;  ///< value Hessians (full symmetric)
+  std::vector<matrix_t> L_;  ///< Cholesky factors of P (lower), valid where sqrtValid_
+  std::vector<char> sqrtValid_;
+  std::vector<matrix_t> K_;
+  std::vector<vector_t> kff_, p_;
+  matrix_t LtBA_, PBA_, HupdateTmp_;
+  vector_t t_, v_, gu_, gx_, l_;
+};
+
+}  // namespace ocs2
