@@ -17,6 +17,7 @@
   <depend>yaml-cpp</depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <depend>libode-dev</depend>
+  <depend>libpng-dev</depend>
   <depend>suitesparse</depend>
   <!-- perception -->
   <depend>libopencv-dev</depend>

@@ -26,6 +26,8 @@ PACKAGES=(
   # libraries
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libyaml-cpp-dev nlohmann-json3-dev
   libsuitesparse-dev libode-dev
+  # simulation: PNG heightmaps for pmpc_sim (libpng, private to sim_ode/src/gray_png.cpp)
+  libpng-dev
   # perception: connected components, contours, PNG terrains (OpenCV); point clouds, RANSAC (PCL)
   libopencv-dev libpcl-dev
   # tests

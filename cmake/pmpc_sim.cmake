@@ -1,0 +1,38 @@
+# pmpc_sim: ODE simulation of ANYmal C (bodies from pmpc_model's merged tree), terrain scenes,
+# soft contact, sensors, depth rays, lockstep stepping. No ROS. ODE stays out of public headers
+# (the world is a pimpl); libpng is private as well.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PMPC_ODE REQUIRED IMPORTED_TARGET ode)
+find_package(PNG REQUIRED)
+
+set(PMPC_SIM_SOURCES
+  sim_ode/src/soft_contact.cpp
+  sim_ode/src/terrain_scene.cpp
+  sim_ode/src/terrain_generators.cpp
+  sim_ode/src/gray_png.cpp
+  sim_ode/src/ode_context.cpp
+  sim_ode/src/ode_terrain.cpp
+  sim_ode/src/ode_ray.cpp
+  sim_ode/src/contact_generator.cpp
+  sim_ode/src/depth_sensor.cpp)
+
+pmpc_add_library(pmpc_sim
+  SOURCES ${PMPC_SIM_SOURCES}
+  INCLUDE_DIRS $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sim_ode/include>
+  PUBLIC_LIBS Eigen3::Eigen
+  PRIVATE_LIBS PkgConfig::PMPC_ODE PNG::PNG)
+
+# Tests may use the internal headers (sim_ode/src) to exercise ODE pieces directly.
+set(PMPC_SIM_TEST_LIBS pmpc_sim PkgConfig::PMPC_ODE PNG::PNG)
+
+pmpc_add_gtest(test_sim_terrain
+  SOURCES test/sim_ode/test_terrain_generators.cpp test/sim_ode/test_soft_contact.cpp
+  LIBS ${PMPC_SIM_TEST_LIBS})
+pmpc_add_gtest(test_sim_contact
+  SOURCES test/sim_ode/test_depth_sensor.cpp test/sim_ode/test_friction_incline.cpp
+  LIBS ${PMPC_SIM_TEST_LIBS})
+foreach(test_target test_sim_terrain test_sim_contact)
+  if(TARGET ${test_target})
+    target_include_directories(${test_target} PRIVATE ${PROJECT_SOURCE_DIR}/sim_ode/src)
+  endif()
+endforeach()
