@@ -2,21 +2,31 @@
 # torso layer (thesis section 6.3 and Appendix 6.9). No ROS. OpenCV and PCL stay private
 # (only .cpp files and the dedicated point-cloud header include them).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(PCL 1.10 REQUIRED COMPONENTS common sample_consensus)
 
 set(PMPC_PERCEPTION_SOURCES
   perception/src/elevation_map.cpp
   perception/src/png_terrain.cpp
   perception/src/map_filters.cpp
   perception/src/plane_fit.cpp
-  perception/src/steppability.cpp)
+  perception/src/steppability.cpp
+  perception/src/polygon.cpp
+  perception/src/planar_region.cpp
+  perception/src/ransac_planes.cpp
+  perception/src/plane_segmentation.cpp)
 
 pmpc_add_library(pmpc_perception
   SOURCES ${PMPC_PERCEPTION_SOURCES}
   INCLUDE_DIRS $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/perception/include>
   PUBLIC_LIBS Eigen3::Eigen
-  PRIVATE_LIBS ${OpenCV_LIBS})
-target_include_directories(pmpc_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  PRIVATE_LIBS ${OpenCV_LIBS} ${PCL_LIBRARIES})
+target_include_directories(pmpc_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+target_compile_definitions(pmpc_perception PRIVATE ${PCL_DEFINITIONS})
 
 pmpc_add_gtest(test_perception_map
   SOURCES test/perception/test_elevation_map.cpp
+  LIBS pmpc_perception)
+
+pmpc_add_gtest(test_perception_segmentation
+  SOURCES test/perception/test_plane_segmentation.cpp
   LIBS pmpc_perception)

@@ -67,9 +67,10 @@ void medianFilter3x3(const Layer& in, Layer& out) {
   for (int i = 0; i < rows; ++i) {
     for (int j = 0; j < cols; ++j) {
       int n = 0;
-      for (int ni = std::max(0, i - 1); ni <= std::min(rows - 1, i + 1); ++ni) {
-        for (int nj = std::max(0, j - 1); nj <= std::min(cols - 1, j + 1); ++nj) {
-          const float h = in(ni, nj);
+      for (int di = -1; di <= 1; ++di) {
+        for (int dj = -1; dj <= 1; ++dj) {
+          // Replicated border: a slope keeps its inclination up to the map edge.
+          const float h = in(std::clamp(i + di, 0, rows - 1), std::clamp(j + dj, 0, cols - 1));
           if (std::isfinite(h)) {
             window[n++] = h;
           }
@@ -79,7 +80,7 @@ void medianFilter3x3(const Layer& in, Layer& out) {
         out(i, j) = std::numeric_limits<float>::quiet_NaN();
         continue;
       }
-      // Median of an even count: mean of the two middle values.
+      // Median of an even count (NaN cells in the window): mean of the two middle values.
       std::nth_element(window, window + n / 2, window + n);
       float median = window[n / 2];
       if (n % 2 == 0) {

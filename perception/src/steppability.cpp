@@ -41,8 +41,8 @@ void computeSteppability(const GridGeometry& grid, const Layer& height,
           ++n;
         }
       }
-      if (n < 3) {
-        continue;
+      if (n < 9) {
+        continue;  // (6.2) uses the full N = 9 neighbourhood: map edges and NaN neighbours fail
       }
       const Eigen::Vector3d mu = sum / n;
       const Eigen::Matrix3d covariance = sumOuter / n - mu * mu.transpose();

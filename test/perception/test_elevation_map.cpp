@@ -145,8 +145,9 @@ TEST(MedianFilter, RemovesSpikesAndMatchesSortedWindow) {
       std::vector<float> w;
       for (int a = i - 1; a <= i + 1; ++a) {
         for (int b = j - 1; b <= j + 1; ++b) {
-          if (a >= 0 && a < 9 && b >= 0 && b < 7 && std::isfinite(h(a, b))) {
-            w.push_back(h(a, b));
+          const float v = h(std::clamp(a, 0, 8), std::clamp(b, 0, 6));  // replicated border
+          if (std::isfinite(v)) {
+            w.push_back(v);
           }
         }
       }
@@ -160,6 +161,14 @@ TEST(MedianFilter, RemovesSpikesAndMatchesSortedWindow) {
   spike(2, 2) = 1.0F;
   medianFilter3x3(spike, out);
   EXPECT_FLOAT_EQ(out(2, 2), 0.0F);
+  // A slope keeps its inclination up to the edge (replicated border, no half-step at row 0).
+  Layer ramp(4, 3);
+  for (int i = 0; i < 4; ++i) {
+    ramp.row(i).setConstant(static_cast<float>(i));
+  }
+  medianFilter3x3(ramp, out);
+  EXPECT_FLOAT_EQ(out(0, 1), 0.0F);
+  EXPECT_FLOAT_EQ(out(3, 1), 3.0F);
 }
 
 /// Plane z = tan(angle) * x sampled on a grid, optional uniform noise of +-noise.
@@ -192,14 +201,15 @@ TEST(Steppability, FlatAnd20DegAreSteppable40DegIsNot) {
   const GridGeometry g = grid(30, 30);
   Layer s;
   computeSteppability(g, slope(30, 0.04, 0.0, 0.0, 1), {}, s);
-  EXPECT_DOUBLE_EQ(steppableFraction(s, 0), 1.0);
+  EXPECT_DOUBLE_EQ(steppableFraction(s, 1), 1.0);
+  EXPECT_EQ(s.row(0).sum(), 0.0F);  // incomplete 3x3 window at the map edge
   computeSteppability(g, slope(30, 0.04, 20.0, 0.0, 1), {}, s);
-  EXPECT_DOUBLE_EQ(steppableFraction(s, 0), 1.0);
+  EXPECT_DOUBLE_EQ(steppableFraction(s, 1), 1.0);
   computeSteppability(g, slope(30, 0.04, 40.0, 0.0, 1), {}, s);
   EXPECT_DOUBLE_EQ(steppableFraction(s, 0), 0.0);
   // Inclination limit 35 deg: 33 deg passes, 37 deg fails (n_z = cos(angle) vs 0.82).
   computeSteppability(g, slope(30, 0.04, 33.0, 0.0, 1), {}, s);
-  EXPECT_DOUBLE_EQ(steppableFraction(s, 0), 1.0);
+  EXPECT_DOUBLE_EQ(steppableFraction(s, 1), 1.0);
   computeSteppability(g, slope(30, 0.04, 37.0, 0.0, 1), {}, s);
   EXPECT_DOUBLE_EQ(steppableFraction(s, 0), 0.0);
 }
@@ -214,7 +224,7 @@ TEST(Steppability, NoiseOf2cmKeepsMostCellsSteppableAStepIsNot) {
   Layer step = Layer::Zero(40, 40);
   step.bottomRows(20).setConstant(0.2F);
   computeSteppability(g, step, {}, s);
-  for (int j = 0; j < 40; ++j) {
+  for (int j = 1; j < 39; ++j) {
     EXPECT_EQ(s(19, j), 0.0F);
     EXPECT_EQ(s(20, j), 0.0F);
     EXPECT_EQ(s(17, j), 1.0F);
@@ -228,6 +238,9 @@ TEST(Steppability, NanCellsAreNotSteppable) {
   Layer s;
   computeSteppability(grid(5, 5), h, {}, s);
   EXPECT_EQ(s(2, 2), 0.0F);
+  EXPECT_EQ(s(1, 1), 0.0F);  // its window holds the NaN cell
+  Layer full = Layer::Zero(5, 5);
+  computeSteppability(grid(5, 5), full, {}, s);
   EXPECT_EQ(s(1, 1), 1.0F);
 }
 

@@ -9,8 +9,9 @@ namespace pmpc::perception {
 /// valid cell is left unchanged (all NaN). Returns the number of cells filled.
 int inpaintWithBorderMinimum(Layer& height);
 
-/// 3x3 median filter (section 6.3.1). Border cells use the cells of the window that lie inside the
-/// map; NaN cells of the window are ignored, a window without valid cells gives NaN.
+/// 3x3 median filter (section 6.3.1). The border is replicated (a window reaching outside the map
+/// repeats the edge cells); NaN cells of the window are ignored, a window without valid cells
+/// gives NaN.
 /// `out` may not alias `in`.
 void medianFilter3x3(const Layer& in, Layer& out);
 

@@ -11,9 +11,9 @@ struct SteppabilityParams {
 };
 
 /// Steppability of every cell (6.1)-(6.2): covariance of the cell centres of its 3x3
-/// neighbourhood (N = 9 inside the map; fewer at the border and next to NaN cells), the normal is
-/// the eigenvector of the smallest eigenvalue. A cell is steppable (1) if sigma_n and n_z pass the
-/// thresholds and at least 3 cells of its neighbourhood hold data; else 0. NaN cells are 0.
+/// neighbourhood (N = 9), the normal is the eigenvector of the smallest eigenvalue. A cell is
+/// steppable (1) if sigma_n and n_z pass the thresholds and all 9 cells hold data; else 0
+/// (so the outermost ring of the map and cells next to NaN are never steppable).
 void computeSteppability(const GridGeometry& grid, const Layer& height,
                          const SteppabilityParams& params, Layer& steppability);
 
