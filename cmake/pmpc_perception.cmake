@@ -13,7 +13,8 @@ set(PMPC_PERCEPTION_SOURCES
   perception/src/polygon.cpp
   perception/src/planar_region.cpp
   perception/src/ransac_planes.cpp
-  perception/src/plane_segmentation.cpp)
+  perception/src/plane_segmentation.cpp
+  perception/src/convex_region.cpp)
 
 pmpc_add_library(pmpc_perception
   SOURCES ${PMPC_PERCEPTION_SOURCES}
@@ -29,4 +30,8 @@ pmpc_add_gtest(test_perception_map
 
 pmpc_add_gtest(test_perception_segmentation
   SOURCES test/perception/test_plane_segmentation.cpp
+  LIBS pmpc_perception)
+
+pmpc_add_gtest(test_perception_convex_region
+  SOURCES test/perception/test_convex_region.cpp
   LIBS pmpc_perception)
