@@ -14,7 +14,8 @@ set(PMPC_PERCEPTION_SOURCES
   perception/src/planar_region.cpp
   perception/src/ransac_planes.cpp
   perception/src/plane_segmentation.cpp
-  perception/src/convex_region.cpp)
+  perception/src/convex_region.cpp
+  perception/src/signed_distance_field.cpp)
 
 pmpc_add_library(pmpc_perception
   SOURCES ${PMPC_PERCEPTION_SOURCES}
@@ -34,4 +35,8 @@ pmpc_add_gtest(test_perception_segmentation
 
 pmpc_add_gtest(test_perception_convex_region
   SOURCES test/perception/test_convex_region.cpp
+  LIBS pmpc_perception)
+
+pmpc_add_gtest(test_perception_sdf
+  SOURCES test/perception/test_signed_distance_field.cpp
   LIBS pmpc_perception)

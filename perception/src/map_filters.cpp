@@ -92,3 +92,31 @@ void medianFilter3x3(const Layer& in, Layer& out) {
 }
 
 }  // namespace pmpc::perception
+
+namespace pmpc::perception {
+
+void inflateNonSteppable(const Layer& height, const Layer& steppability, float verticalMargin,
+                         Layer& out) {
+  const int rows = static_cast<int>(height.rows());
+  const int cols = static_cast<int>(height.cols());
+  out = height;
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) {
+      if (!std::isfinite(height(i, j))) {
+        continue;
+      }
+      float h = height(i, j);
+      for (int ni = std::max(0, i - 1); ni <= std::min(rows - 1, i + 1); ++ni) {
+        for (int nj = std::max(0, j - 1); nj <= std::min(cols - 1, j + 1); ++nj) {
+          const float hn = height(ni, nj);
+          if (steppability(ni, nj) < 0.5F && std::isfinite(hn)) {
+            h = std::max(h, hn + verticalMargin);
+          }
+        }
+      }
+      out(i, j) = h;
+    }
+  }
+}
+
+}  // namespace pmpc::perception

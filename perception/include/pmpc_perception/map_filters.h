@@ -16,3 +16,14 @@ int inpaintWithBorderMinimum(Layer& height);
 void medianFilter3x3(const Layer& in, Layer& out);
 
 }  // namespace pmpc::perception
+
+namespace pmpc::perception {
+
+/// Elevation handed to the SDF (section 6.3.3): non-steppable cells are raised by
+/// `verticalMargin` and then dilated by one cell (each cell takes the maximum of itself and its
+/// raised non-steppable 8-neighbours), which inflates non-steppable areas horizontally by one cell.
+/// NaN cells stay NaN. `out` may not alias the inputs.
+void inflateNonSteppable(const Layer& height, const Layer& steppability, float verticalMargin,
+                         Layer& out);
+
+}  // namespace pmpc::perception

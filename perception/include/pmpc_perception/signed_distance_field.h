@@ -1,0 +1,71 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "pmpc_perception/grid_geometry.h"
+
+namespace pmpc::perception {
+
+/// Dense signed distance field of a 2.5D elevation map (Appendix A, eqs. 6.40-6.44).
+///
+/// Voxel centres: x, y at the centres of the map cells inside the requested box, z every
+/// `resolution` from the box's lower z. Each map cell is the column "cell square x (-inf, h]";
+/// a voxel's value is the Euclidean distance to the nearest column (positive outside) or minus the
+/// distance to free space (inside), computed per z-layer with separable 1D distance transforms
+/// (Felzenszwalb & Huttenlocher) using the cell-border metric (6.44). Columns outside the box are
+/// not considered. Values and per-voxel gradients (central differences, as in the thesis) are
+/// stored; queries interpolate the value trilinearly and return the exact gradient of that
+/// interpolant. Points outside the grid are clamped onto it.
+///
+/// Build once per map; scratch memory is kept, so rebuilding a grid of the same size allocates
+/// nothing.
+class SignedDistanceField {
+ public:
+  /// Builds over the box [boxMin, boxMax] (world). `elevation` must match `grid`; NaN cells are
+  /// treated as the lowest height in the box. Throws std::invalid_argument if the box does not
+  /// overlap the map, is not finite, or if no cell in it has data.
+  void build(const GridGeometry& grid, const Layer& elevation, const Eigen::Vector3d& boxMin,
+             const Eigen::Vector3d& boxMax);
+
+  double value(const Eigen::Vector3d& p) const;
+  /// Value and its gradient (d value / d p) at p.
+  double valueAndGradient(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const;
+
+  bool empty() const { return values_.empty(); }
+  int sizeX() const { return sizeX_; }
+  int sizeY() const { return sizeY_; }
+  int sizeZ() const { return sizeZ_; }
+  int voxelCount() const { return sizeX_ * sizeY_ * sizeZ_; }
+  double resolution() const { return resolution_; }
+  /// World position of voxel (i, j, k).
+  Eigen::Vector3d voxelCenter(int i, int j, int k) const {
+    return origin_ + resolution_ * Eigen::Vector3d(i, j, k);
+  }
+  float voxelValue(int i, int j, int k) const { return values_[index(i, j, k)]; }
+  Eigen::Vector3f voxelGradient(int i, int j, int k) const { return gradients_[index(i, j, k)]; }
+
+ private:
+  std::size_t index(int i, int j, int k) const {
+    return (static_cast<std::size_t>(k) * sizeX_ + i) * sizeY_ + j;
+  }
+  void computeGradients();
+
+  int sizeX_ = 0;
+  int sizeY_ = 0;
+  int sizeZ_ = 0;
+  double resolution_ = 0.0;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  ///< centre of voxel (0, 0, 0)
+  std::vector<float> values_;
+  std::vector<Eigen::Vector3f> gradients_;
+  // Scratch of the distance transforms.
+  std::vector<double> heights_;
+  std::vector<double> layerCost_;
+  std::vector<double> lineIn_;
+  std::vector<double> lineOut_;
+  std::vector<int> envelopeIndex_;
+  std::vector<double> envelopeBound_;
+};
+
+}  // namespace pmpc::perception

@@ -1,0 +1,197 @@
+// SDF (Appendix A, eqs. 6.40-6.44) against a brute-force 3D distance to the terrain columns.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "pmpc_perception/map_filters.h"
+#include "pmpc_perception/signed_distance_field.h"
+
+namespace {
+
+using namespace pmpc::perception;
+
+/// Exact signed distance from p to the union of columns "cell square x (-inf, h]": positive
+/// outside (distance to the nearest column), negative inside (minus the distance to free space,
+/// i.e. to the union of "cell square x (h, inf)" over the map's cells).
+double bruteForceSignedDistance(const GridGeometry& grid, const Layer& h,
+                                const Eigen::Vector3d& p) {
+  double toSolid = std::numeric_limits<double>::infinity();
+  double toFree = std::numeric_limits<double>::infinity();
+  bool inside = false;
+  for (int i = 0; i < grid.rows; ++i) {
+    for (int j = 0; j < grid.cols; ++j) {
+      const Eigen::Vector2d c = grid.cellCenter(i, j);
+      const double dx = std::max(0.0, std::abs(p.x() - c.x()) - 0.5 * grid.resolution);
+      const double dy = std::max(0.0, std::abs(p.y() - c.y()) - 0.5 * grid.resolution);
+      const double dzSolid = std::max(0.0, p.z() - h(i, j));
+      const double dzFree = std::max(0.0, h(i, j) - p.z());
+      toSolid = std::min(toSolid, std::sqrt(dx * dx + dy * dy + dzSolid * dzSolid));
+      toFree = std::min(toFree, std::sqrt(dx * dx + dy * dy + dzFree * dzFree));
+      if (dx == 0.0 && dy == 0.0 && p.z() < h(i, j)) {
+        inside = true;
+      }
+    }
+  }
+  return inside ? -toFree : toSolid;
+}
+
+Layer randomHeights(int rows, int cols, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 0.5);
+  Layer h(rows, cols);
+  for (Eigen::Index k = 0; k < h.size(); ++k) {
+    h.data()[k] = static_cast<float>(u(rng));
+  }
+  return h;
+}
+
+TEST(SignedDistanceField, MatchesBruteForceOnSmallRandomMaps) {
+  std::mt19937 rng(42);
+  for (int trial = 0; trial < 6; ++trial) {
+    GridGeometry grid;
+    grid.resolution = 0.05;
+    grid.rows = 5 + trial;
+    grid.cols = 9 - trial / 2;
+    grid.origin = Eigen::Vector2d(-0.3, 0.1 * trial);
+    const Layer h = randomHeights(grid.rows, grid.cols, rng);
+    SignedDistanceField sdf;
+    sdf.build(grid, h, Eigen::Vector3d(-1, -1, -0.2), Eigen::Vector3d(5, 5, 0.8));
+    ASSERT_EQ(sdf.sizeX(), grid.rows);
+    ASSERT_EQ(sdf.sizeY(), grid.cols);
+    double worst = 0.0;
+    int negative = 0;
+    for (int k = 0; k < sdf.sizeZ(); ++k) {
+      for (int i = 0; i < sdf.sizeX(); ++i) {
+        for (int j = 0; j < sdf.sizeY(); ++j) {
+          const Eigen::Vector3d p = sdf.voxelCenter(i, j, k);
+          const double expected = bruteForceSignedDistance(grid, h, p);
+          worst = std::max(worst, std::abs(sdf.voxelValue(i, j, k) - expected));
+          negative += expected < 0 ? 1 : 0;
+        }
+      }
+    }
+    EXPECT_LE(worst, 1e-6) << "trial " << trial;
+    EXPECT_GT(negative, 0);
+  }
+}
+
+TEST(SignedDistanceField, SubBoxMatchesBruteForceOverTheCellsInTheBox) {
+  std::mt19937 rng(7);
+  GridGeometry grid;
+  grid.resolution = 0.04;
+  grid.rows = 20;
+  grid.cols = 16;
+  const Layer h = randomHeights(grid.rows, grid.cols, rng);
+  SignedDistanceField sdf;
+  // Box covering cell centres of rows 5..12, cols 3..9.
+  sdf.build(grid, h, Eigen::Vector3d(0.2, 0.12, 0.0), Eigen::Vector3d(0.52, 0.39, 0.6));
+  ASSERT_EQ(sdf.sizeX(), 8);
+  ASSERT_EQ(sdf.sizeY(), 7);
+  GridGeometry sub = grid;
+  sub.rows = 8;
+  sub.cols = 7;
+  sub.origin = grid.origin + grid.resolution * Eigen::Vector2d(5, 3);
+  const Layer subHeights = h.block(5, 3, 8, 7);
+  for (int k = 0; k < sdf.sizeZ(); ++k) {
+    for (int i = 0; i < sdf.sizeX(); ++i) {
+      for (int j = 0; j < sdf.sizeY(); ++j) {
+        EXPECT_NEAR(sdf.voxelValue(i, j, k),
+                    bruteForceSignedDistance(sub, subHeights, sdf.voxelCenter(i, j, k)), 1e-6);
+      }
+    }
+  }
+}
+
+TEST(SignedDistanceField, GradientMatchesFiniteDifferencesAndVoxelsMatchCentralDifferences) {
+  std::mt19937 rng(9);
+  GridGeometry grid;
+  grid.resolution = 0.04;
+  grid.rows = 12;
+  grid.cols = 10;
+  const Layer h = randomHeights(grid.rows, grid.cols, rng);
+  SignedDistanceField sdf;
+  sdf.build(grid, h, Eigen::Vector3d(-1, -1, -0.1), Eigen::Vector3d(1, 1, 0.7));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double eps = 1e-6;
+  for (int sample = 0; sample < 2000; ++sample) {
+    // Random point away from voxel faces (where the trilinear gradient jumps).
+    Eigen::Vector3d cell(u(rng) * (sdf.sizeX() - 1), u(rng) * (sdf.sizeY() - 1),
+                         u(rng) * (sdf.sizeZ() - 1));
+    for (int a = 0; a < 3; ++a) {
+      const double frac = cell[a] - std::floor(cell[a]);
+      cell[a] = std::floor(cell[a]) + 0.01 + 0.98 * frac;
+    }
+    const Eigen::Vector3d p = sdf.voxelCenter(0, 0, 0) + sdf.resolution() * cell;
+    Eigen::Vector3d gradient;
+    const double value = sdf.valueAndGradient(p, gradient);
+    EXPECT_DOUBLE_EQ(value, sdf.value(p));
+    for (int a = 0; a < 3; ++a) {
+      Eigen::Vector3d step = Eigen::Vector3d::Zero();
+      step[a] = eps;
+      const double fd = (sdf.value(p + step) - sdf.value(p - step)) / (2 * eps);
+      EXPECT_NEAR(gradient[a], fd, 1e-6) << "axis " << a;
+    }
+  }
+  // Stored voxel gradients: central differences of the brute-force distance.
+  const auto reference = [&](int i, int j, int k) {
+    return bruteForceSignedDistance(grid, h, sdf.voxelCenter(i, j, k));
+  };
+  for (int k = 1; k + 1 < sdf.sizeZ(); k += 3) {
+    for (int i = 1; i + 1 < sdf.sizeX(); ++i) {
+      for (int j = 1; j + 1 < sdf.sizeY(); ++j) {
+        const Eigen::Vector3f g = sdf.voxelGradient(i, j, k);
+        const double r2 = 2 * sdf.resolution();
+        EXPECT_NEAR(g.x(), (reference(i + 1, j, k) - reference(i - 1, j, k)) / r2, 1e-4);
+        EXPECT_NEAR(g.y(), (reference(i, j + 1, k) - reference(i, j - 1, k)) / r2, 1e-4);
+        EXPECT_NEAR(g.z(), (reference(i, j, k + 1) - reference(i, j, k - 1)) / r2, 1e-4);
+      }
+    }
+  }
+}
+
+TEST(SignedDistanceField, FlatGroundIsHeightAboveIt) {
+  GridGeometry grid;
+  grid.resolution = 0.05;
+  grid.rows = grid.cols = 10;
+  const Layer h = Layer::Constant(10, 10, 0.3F);
+  SignedDistanceField sdf;
+  sdf.build(grid, h, Eigen::Vector3d(0, 0, 0.0), Eigen::Vector3d(0.5, 0.5, 1.0));
+  Eigen::Vector3d g;
+  EXPECT_NEAR(sdf.valueAndGradient(Eigen::Vector3d(0.23, 0.27, 0.71), g), 0.41, 1e-6);
+  EXPECT_NEAR((g - Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-6);
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(0.23, 0.27, 0.1)), -0.2, 1e-6);
+}
+
+TEST(SignedDistanceField, BadInputIsAClearError) {
+  GridGeometry grid;
+  grid.resolution = 0.05;
+  grid.rows = grid.cols = 4;
+  SignedDistanceField sdf;
+  EXPECT_THROW(sdf.value(Eigen::Vector3d::Zero()), std::logic_error);
+  const Layer nan = Layer::Constant(4, 4, std::numeric_limits<float>::quiet_NaN());
+  EXPECT_THROW(sdf.build(grid, nan, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)),
+               std::invalid_argument);
+  const Layer h = Layer::Zero(4, 4);
+  EXPECT_THROW(sdf.build(grid, h, Eigen::Vector3d(5, 5, 0), Eigen::Vector3d(6, 6, 1)),
+               std::invalid_argument);
+  EXPECT_THROW(sdf.build(grid, h, Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 1, 0)),
+               std::invalid_argument);
+  grid.resolution = 0.0;
+  EXPECT_THROW(sdf.build(grid, h, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)),
+               std::invalid_argument);
+}
+
+TEST(InflateNonSteppable, RaisesAndDilatesByOneCell) {
+  Layer h = Layer::Zero(5, 5);
+  Layer s = Layer::Ones(5, 5);
+  h(2, 2) = 0.3F;
+  s(2, 2) = 0.0F;
+  Layer out;
+  inflateNonSteppable(h, s, 0.02F, out);
+  EXPECT_FLOAT_EQ(out(2, 2), 0.32F);
+  EXPECT_FLOAT_EQ(out(1, 1), 0.32F);
+  EXPECT_FLOAT_EQ(out(3, 2), 0.32F);
+  EXPECT_FLOAT_EQ(out(0, 0), 0.0F);
+  EXPECT_FLOAT_EQ(out(4, 2), 0.0F);
+}
+
+}  // namespace
