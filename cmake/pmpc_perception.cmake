@@ -15,12 +15,17 @@ set(PMPC_PERCEPTION_SOURCES
   perception/src/ransac_planes.cpp
   perception/src/plane_segmentation.cpp
   perception/src/convex_region.cpp
-  perception/src/signed_distance_field.cpp)
+  perception/src/signed_distance_field.cpp
+  perception/src/elevation_fusion.cpp
+  perception/src/point_cloud_input.cpp
+  perception/src/torso_layer.cpp
+  perception/src/terrain_model.cpp
+  perception/src/perception_params.cpp)
 
 pmpc_add_library(pmpc_perception
   SOURCES ${PMPC_PERCEPTION_SOURCES}
   INCLUDE_DIRS $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/perception/include>
-  PUBLIC_LIBS Eigen3::Eigen
+  PUBLIC_LIBS Eigen3::Eigen pmpc_config
   PRIVATE_LIBS ${OpenCV_LIBS} ${PCL_LIBRARIES})
 target_include_directories(pmpc_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 target_compile_definitions(pmpc_perception PRIVATE ${PCL_DEFINITIONS})
@@ -39,4 +44,17 @@ pmpc_add_gtest(test_perception_convex_region
 
 pmpc_add_gtest(test_perception_sdf
   SOURCES test/perception/test_signed_distance_field.cpp
+  LIBS pmpc_perception)
+
+pmpc_add_gtest(test_perception_fusion
+  SOURCES test/perception/test_elevation_fusion.cpp
+  LIBS pmpc_perception ${PCL_LIBRARIES})
+if(TARGET test_perception_fusion)
+  # The point-cloud front end is the one public header that includes PCL.
+  target_include_directories(test_perception_fusion SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(test_perception_fusion PRIVATE ${PCL_DEFINITIONS})
+endif()
+
+pmpc_add_gtest(test_perception_terrain_model
+  SOURCES test/perception/test_terrain_model.cpp
   LIBS pmpc_perception)

@@ -1,0 +1,33 @@
+#pragma once
+
+#include <string>
+
+#include "pmpc_perception/convex_region.h"
+#include "pmpc_perception/elevation_fusion.h"
+#include "pmpc_perception/plane_segmentation.h"
+#include "pmpc_perception/steppability.h"
+#include "pmpc_perception/torso_layer.h"
+
+namespace pmpc::perception {
+
+/// Every parameter of the perception pipeline (config/perception.yaml).
+struct PerceptionParams {
+  double resolution = 0.04;  ///< elevation map cell size [m]
+  double mapLength = 8.0;    ///< side of the robot-centred fused map [m]
+  FusionParams fusion;
+  SteppabilityParams steppability;
+  PlaneSegmentationParams segmentation;
+  double sdfVerticalMargin = 0.02;  ///< added to non-steppable cells before the SDF [m] (6.3.3)
+  double sdfBoxMargin = 0.25;       ///< margin around the last plan's swept volume [m] (6.3.3)
+  TorsoLayerParams torso;
+  ConvexGrowthParams convexRegion;
+};
+
+/// Reads a perception YAML file (schema: config/perception.yaml). Unknown / missing keys and
+/// out-of-range values throw pmpc::config::ConfigError naming file, key and range.
+PerceptionParams loadPerceptionParams(const std::string& filePath);
+
+/// Same for YAML text in memory (`name` stands in for the file in messages).
+PerceptionParams parsePerceptionParams(const std::string& text, const std::string& name);
+
+}  // namespace pmpc::perception

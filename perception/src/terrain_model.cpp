@@ -1,0 +1,64 @@
+#include "pmpc_perception/terrain_model.h"
+
+#include <chrono>
+
+#include "pmpc_perception/map_filters.h"
+#include "pmpc_perception/plane_segmentation.h"
+#include "pmpc_perception/steppability.h"
+#include "pmpc_perception/torso_layer.h"
+
+namespace pmpc::perception {
+
+namespace {
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+}  // namespace
+
+TerrainModelPtr buildTerrainModel(const ElevationMap& map, const PerceptionParams& params,
+                                  const std::optional<AlignedBox>& sdfBox,
+                                  PipelineTimings* timings) {
+  map.geometry.validate();
+  PipelineTimings local;
+  PipelineTimings& t = timings != nullptr ? *timings : local;
+  const auto start = std::chrono::steady_clock::now();
+  auto model = std::make_shared<TerrainModel>();
+  model->grid = map.geometry;
+
+  auto stage = std::chrono::steady_clock::now();
+  Layer inpainted = map.height;
+  inpaintWithBorderMinimum(inpainted);
+  medianFilter3x3(inpainted, model->elevation);
+  t.filterMs = millisecondsSince(stage);
+
+  stage = std::chrono::steady_clock::now();
+  Layer steppable;
+  computeSteppability(map.geometry, model->elevation, params.steppability, steppable);
+  t.steppabilityMs = millisecondsSince(stage);
+
+  stage = std::chrono::steady_clock::now();
+  SegmentationResult segmentation =
+      segmentPlanes(map.geometry, model->elevation, steppable, params.segmentation);
+  model->regions = std::move(segmentation.regions);
+  model->regionLabels = std::move(segmentation.labels);
+  model->steppability = std::move(segmentation.steppability);
+  t.segmentationMs = millisecondsSince(stage);
+
+  stage = std::chrono::steady_clock::now();
+  computeTorsoLayer(map.geometry, model->elevation, model->steppability, params.torso,
+                    model->torsoHeight);
+  t.torsoMs = millisecondsSince(stage);
+
+  stage = std::chrono::steady_clock::now();
+  inflateNonSteppable(model->elevation, model->steppability,
+                      static_cast<float>(params.sdfVerticalMargin), model->sdfElevation);
+  if (sdfBox) {
+    model->sdf.build(map.geometry, model->sdfElevation, sdfBox->min, sdfBox->max);
+  }
+  t.sdfMs = millisecondsSince(stage);
+  t.totalMs = millisecondsSince(start);
+  return model;
+}
+
+}  // namespace pmpc::perception
