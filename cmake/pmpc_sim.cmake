@@ -31,7 +31,23 @@ pmpc_add_gtest(test_sim_terrain
 pmpc_add_gtest(test_sim_contact
   SOURCES test/sim_ode/test_depth_sensor.cpp test/sim_ode/test_friction_incline.cpp
   LIBS ${PMPC_SIM_TEST_LIBS})
-foreach(test_target test_sim_terrain test_sim_contact)
+# The robot world needs pmpc_model's merged tree (and urdfdom for the collision shapes).
+if(TARGET pmpc_model)
+  find_package(urdfdom REQUIRED)
+  target_sources(pmpc_sim PRIVATE
+    sim_ode/src/sim_config.cpp
+    sim_ode/src/robot_collision_shapes.cpp
+    sim_ode/src/sim_world.cpp
+    sim_ode/src/stand_controller.cpp
+    sim_ode/src/anymal_sim.cpp)
+  target_link_libraries(pmpc_sim PUBLIC pmpc_model PRIVATE ${urdfdom_LIBRARIES})
+  target_include_directories(pmpc_sim SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+  pmpc_add_gtest(test_sim_world
+    SOURCES test/sim_ode/test_sim_world.cpp
+    LIBS ${PMPC_SIM_TEST_LIBS} pmpc_model)
+endif()
+
+foreach(test_target test_sim_terrain test_sim_contact test_sim_world)
   if(TARGET ${test_target})
     target_include_directories(${test_target} PRIVATE ${PROJECT_SOURCE_DIR}/sim_ode/src)
   endif()
