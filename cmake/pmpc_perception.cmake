@@ -58,3 +58,9 @@ endif()
 pmpc_add_gtest(test_perception_terrain_model
   SOURCES test/perception/test_terrain_model.cpp
   LIBS pmpc_perception)
+
+list(APPEND PMPC_CLI_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/tools/cmd_segment.cpp
+  ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_perception.cpp
+  ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_sdf.cpp)
+list(APPEND PMPC_CLI_LIBRARIES pmpc_perception)

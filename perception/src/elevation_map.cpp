@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 namespace pmpc::perception {
@@ -53,6 +54,23 @@ void ElevationMap::moveTo(const Eigen::Vector2d& center) {
   shiftLayer(height, dRow, dCol);
   shiftLayer(variance, dRow, dCol);
   geometry.origin += geometry.resolution * Eigen::Vector2d(dRow, dCol);
+}
+
+void addHeightNoise(ElevationMap& map, double stdDev, unsigned seed) {
+  if (!(stdDev >= 0.0) || !std::isfinite(stdDev)) {
+    throw std::invalid_argument("height noise standard deviation must be finite and >= 0");
+  }
+  if (stdDev == 0.0) {
+    return;
+  }
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, stdDev);
+  for (Eigen::Index k = 0; k < map.height.size(); ++k) {
+    float& h = map.height.data()[k];
+    if (std::isfinite(h)) {
+      h = static_cast<float>(h + noise(rng));
+    }
+  }
 }
 
 ElevationMap extractSubmap(const ElevationMap& map, const Eigen::Vector2d& center,

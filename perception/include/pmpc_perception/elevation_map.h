@@ -31,6 +31,9 @@ struct ElevationMap {
   void moveTo(const Eigen::Vector2d& center);
 };
 
+/// Adds Gaussian noise of standard deviation `stdDev` [m] to every cell with data (seeded).
+void addHeightNoise(ElevationMap& map, double stdDev, unsigned seed);
+
 /// The sub-map covering the axis-aligned box [center -/+ size/2] (clipped to the map, whole cells).
 /// Throws std::invalid_argument if the box does not overlap the map.
 ElevationMap extractSubmap(const ElevationMap& map, const Eigen::Vector2d& center,

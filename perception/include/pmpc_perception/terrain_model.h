@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -42,6 +43,16 @@ struct PipelineTimings {
   double torsoMs = 0.0;
   double sdfMs = 0.0;  ///< inflation + SDF (0 without box)
   double totalMs = 0.0;
+
+  /// (stage name, ms) pairs in pipeline order, for reports.
+  std::vector<std::pair<const char*, double>> stages() const {
+    return {{"filter", filterMs},
+            {"steppability", steppabilityMs},
+            {"segmentation", segmentationMs},
+            {"torso", torsoMs},
+            {"sdf", sdfMs},
+            {"total", totalMs}};
+  }
 };
 
 /// The whole pipeline of one map update (section 6.3): inpaint, median, steppability,
