@@ -21,5 +21,14 @@ target_include_directories(pmpc_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 
 pmpc_add_gtest(test_model
   SOURCES
+    test/model/test_urdf_model_builder.cpp
     test/model/test_pinocchio_fixtures.cpp
+    test/model/test_dynamics_identities.cpp
+    test/model/test_derivatives.cpp
+    test/model/test_no_allocation.cpp
   LIBS pmpc_model pmpc_config nlohmann_json::nlohmann_json)
+
+list(APPEND PMPC_CLI_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/tools/cmd_model.cpp
+  ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_model.cpp)
+list(APPEND PMPC_CLI_LIBRARIES pmpc_model)

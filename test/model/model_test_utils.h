@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "perceptive_mpc/model/robot_description.h"
+#include "perceptive_mpc/model/torso_dynamics.h"
 #include "perceptive_mpc/pmpc_paths.h"
 
 namespace pmpc::model::test {
@@ -18,6 +19,12 @@ inline const RobotDescription& anymalDescription() {
 inline const Model& anymalModel() {
   static const Model model = buildRobotModel(anymalDescription(), paths::kAnymalUrdf);
   return model;
+}
+
+inline const TorsoModel& anymalTorso() {
+  static const TorsoModel torso = makeTorsoModel(anymalModel(), anymalDescription().footFrames,
+                                                 anymalDescription().nominalJointAngles);
+  return torso;
 }
 
 /// Max-norm error of `actual` relative to max(|expected|_max, 1).
@@ -36,6 +43,23 @@ struct RandomState {
       q[i] = uniform(engine) * (i == 4 ? 1.2 : 2.0);
     }
     return q;
+  }
+  /// Fixed-size variants (avoid dynamic-to-fixed copies in the tests).
+  template <int N>
+  Eigen::Matrix<double, N, 1> configurationFixed() {
+    Eigen::Matrix<double, N, 1> q;
+    for (int i = 0; i < N; ++i) {
+      q[i] = uniform(engine) * (i == 4 ? 1.2 : 2.0);
+    }
+    return q;
+  }
+  template <int N>
+  Eigen::Matrix<double, N, 1> vectorFixed(double scale) {
+    Eigen::Matrix<double, N, 1> x;
+    for (int i = 0; i < N; ++i) {
+      x[i] = scale * normal(engine);
+    }
+    return x;
   }
   Eigen::VectorXd vector(int n, double scale) {
     Eigen::VectorXd x(n);

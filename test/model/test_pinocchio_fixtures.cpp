@@ -63,8 +63,7 @@ TEST(PinocchioFixtures, DynamicsAndKinematicsAgreeAtEveryState) {
   const Model& model = test::anymalModel();
   Data data(model);
   const auto& json = fixtures();
-  const TorsoModel torso = makeTorsoModel(model, test::anymalDescription().footFrames,
-                                          test::anymalDescription().nominalJointAngles);
+  const TorsoModel& torso = test::anymalTorso();
   Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(6, model.nv());
   double worst = 0.0;
   int index = 0;
