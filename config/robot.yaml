@@ -1,4 +1,5 @@
-# ANYmal C robot description and canonical conventions (read by pmpc_model's loader).
+# ANYmal C robot description and canonical conventions, read by pmpc_model's
+# loadRobotDescription() (include/perceptive_mpc/model/robot_description.h); every key required.
 #
 # urdf: path of the URDF; "default" means the copy scripts/setup.sh fetched from
 # example-robot-data 6.0.0 (robots/anymal_c_simple_description/urdf/anymal.urdf).

@@ -20,7 +20,8 @@ int runBenchModel(const std::vector<std::string>& args) {
       "Times pmpc_model at one state (nominal stance perturbed by a fixed random offset): "
       "(a) forward kinematics + 4 foot and 4 knee Jacobians, (b) CRBA + RNEA, (c) torso "
       "dynamics of thesis eq. (6.7) with all its derivatives, (d) its single-rigid-body "
-      "variant with derivatives. Prints median_ms and p99_ms per part.");
+      "variant with derivatives; for comparison (c) by central differences. Prints median_ms and "
+      "p99_ms per part; the top-level median_ms/p99_ms are those of (c).");
   parser.addString("urdf", "", "URDF file (default: config/robot.yaml 'urdf')");
   parser.addInt("repeats", 20000, "", "timed calls per part");
   parser.addInt("warmup", 1000, "", "untimed calls per part before timing");
@@ -84,6 +85,39 @@ int runBenchModel(const std::vector<std::string>& args) {
   pmpc::cli::progress("bench model", "torso dynamics, value only");
   const auto torsoValue = pmpc::cli::timeRepeated(
       warmup, repeats, [&] { sink += torsoAcceleration(torso, q, v, forces, disturbance)[0]; });
+  // Reference for the choice of forward-mode AD: the same Jacobian by central differences of the
+  // value-only function over its 51 inputs (3 Euler, 12 joints, 6 twist, 12 qd, 12 forces, 6 dist).
+  pmpc::cli::progress("bench model", "torso dynamics derivatives by central differences");
+  const double step = 1e-6;
+  const auto finiteDifferences = pmpc::cli::timeRepeated(warmup / 10, repeats / 10, [&] {
+    Vector18d qPerturbed = q;
+    Vector18d vPerturbed = v;
+    Vector12d forcesPerturbed = forces;
+    Vector6d disturbancePerturbed = disturbance;
+    auto difference = [&](double& x) {
+      const double x0 = x;
+      x = x0 + step;
+      const Vector6d plus =
+          torsoAcceleration(torso, qPerturbed, vPerturbed, forcesPerturbed, disturbancePerturbed);
+      x = x0 - step;
+      const Vector6d minus =
+          torsoAcceleration(torso, qPerturbed, vPerturbed, forcesPerturbed, disturbancePerturbed);
+      x = x0;
+      sink += (plus[0] - minus[0]) / (2.0 * step);
+    };
+    for (int i = 3; i < 18; ++i) {
+      difference(qPerturbed[i]);
+    }
+    for (int i = 0; i < 18; ++i) {
+      difference(vPerturbed[i]);
+    }
+    for (int i = 0; i < 12; ++i) {
+      difference(forcesPerturbed[i]);
+    }
+    for (int i = 0; i < 6; ++i) {
+      difference(disturbancePerturbed[i]);
+    }
+  });
   pmpc::cli::progress("bench model", "single rigid body with derivatives");
   const auto rigidTiming = pmpc::cli::timeRepeated(warmup, repeats, [&] {
     singleRigidBodyDerivatives(torso, q, v, forces, disturbance, derivatives);
@@ -98,6 +132,7 @@ int runBenchModel(const std::vector<std::string>& args) {
   result["torso_dynamics_derivatives"] = pmpc::cli::toJson(torsoTiming);
   result["torso_dynamics_value"] = pmpc::cli::toJson(torsoValue);
   result["single_rigid_body_derivatives"] = pmpc::cli::toJson(rigidTiming);
+  result["torso_dynamics_central_differences"] = pmpc::cli::toJson(finiteDifferences);
   result["median_ms"] = torsoTiming.medianMs;
   result["p99_ms"] = torsoTiming.p99Ms;
   result["goal_torso_dynamics_median_ms"] = 0.025;
