@@ -7,6 +7,8 @@
 #include "cli/arg_parser.h"
 #include "cli/command_registry.h"
 #include "cli/timing.h"
+#include "ocs2_core/qp/interior_point_solver.h"
+#include "ocs2_core/qp/node_lq_model.h"
 #include "ocs2_core/qp/random_ocp_qp.h"
 #include "ocs2_core/qp/riccati_solver.h"
 
@@ -19,7 +21,8 @@ int runBenchQp(const std::vector<std::string>& args) {
   parser.addInt("N", 67, "", "number of intervals");
   parser.addInt("nx", 48, "", "state dimension");
   parser.addInt("nu", 24, "", "input dimension");
-  parser.addInt("neq", 0, "", "state-input equalities per stage, eliminated by projection");
+  parser.addInt("neq", 0, "",
+                "random state-input equalities per stage, eliminated by projection (6.33)");
   parser.addInt("box", 0, "", "boxed inputs per stage (-0.5 <= u_i <= 0.5), interior point");
   parser.addInt("repeats", 200, "", "timed solves");
   parser.addInt("warmup", 20, "", "untimed solves before timing");
@@ -35,34 +38,109 @@ int runBenchQp(const std::vector<std::string>& args) {
   if (N < 1 || nx < 1 || nu < 1) {
     throw pmpc::cli::UsageError("--N, --nx and --nu must be >= 1");
   }
-  if (neq != 0 || box != 0) {
-    throw pmpc::cli::UsageError("--neq and --box are not implemented yet");
+  if (neq < 0 || neq > nu || box < 0 || box > nu) {
+    throw pmpc::cli::UsageError("--neq and --box must lie in [0, nu]");
   }
-  if (parser.getInt("repeats") < 1 || parser.getInt("warmup") < 0) {
+  const int repeats = parser.getInt("repeats");
+  const int warmup = parser.getInt("warmup");
+  if (repeats < 1 || warmup < 0) {
     throw pmpc::cli::UsageError("--repeats must be >= 1 and --warmup >= 0");
   }
   std::mt19937 rng(static_cast<unsigned>(parser.getInt("seed")));
-  const ocs2::OcpQpDims dims = ocs2::OcpQpDims::uniform(N, nx, nu);
-  const ocs2::OcpQp qp = ocs2::makeRandomOcpQp(dims, rng);
-  ocs2::RiccatiSolver solver(dims);
+  ocs2::OcpQpDims fullDims = ocs2::OcpQpDims::uniform(N, nx, nu, 2 * box);
+  fullDims.nc[N] = 0;
+  const ocs2::OcpQp full = ocs2::makeRandomOcpQp(fullDims, rng, box, 0.5);
+
+  // Node models of the full problem (+ random full-row-rank equalities g + Dx dx + Du du = 0).
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<ocs2::NodeLqModel> nodes(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    const ocs2::OcpQpStage& st = full.stages[k];
+    ocs2::NodeLqModel& node = nodes[k];
+    node.cost.setZero(nx, st.R.rows());
+    node.cost.dfdxx = st.Q;
+    node.cost.dfduu = st.R;
+    node.cost.dfdux = st.S;
+    node.cost.dfdx = st.q;
+    node.cost.dfdu = st.r;
+    node.dynamics.f = st.b;
+    node.dynamics.dfdx = st.A;
+    node.dynamics.dfdu = st.B;
+    node.inequalities.f = st.c;
+    node.inequalities.dfdx = st.Cx;
+    node.inequalities.dfdu = st.Cu;
+    node.equalities.setZero(k < N ? neq : 0, nx, st.R.rows());
+    for (int i = 0; i < node.equalities.dfdx.size(); ++i)
+      node.equalities.dfdx.data()[i] = U(rng);
+    for (int i = 0; i < node.equalities.dfdu.size(); ++i)
+      node.equalities.dfdu.data()[i] = U(rng);
+    for (int i = 0; i < node.equalities.f.size(); ++i)
+      node.equalities.f[i] = 0.1 * U(rng);
+  }
+  ocs2::OcpQpDims dims = fullDims;
+  for (int k = 0; k < N; ++k) {
+    dims.nu[k] = nu - neq;
+  }
+  ocs2::OcpQp qp;
+  qp.resize(dims);
+  qp.x0 = full.x0;
+  ocs2::RiccatiSolver riccati(dims);
+  ocs2::InteriorPointSolver ipm(dims);
   ocs2::OcpQpSolution solution;
   solution.resize(dims);
-  bool ok = true;
-  pmpc::cli::progress("bench qp", "timing " + std::to_string(parser.getInt("repeats")) + " solves");
-  const auto stats =
-      pmpc::cli::timeRepeated(parser.getInt("warmup"), parser.getInt("repeats"),
-                              [&] { ok = solver.solve(qp, solution).success && ok; });
-  if (!ok) {
-    throw std::runtime_error("bench qp: the Riccati solve failed");
+  std::vector<ocs2::vector_t> fullInputs(N + 1);
+  ocs2::QpStatus status;
+  bool projectionOk = true;
+  int iterations = 0;
+  for (int k = 0; k <= N; ++k) {
+    ocs2::assembleQpStage(nodes[k], k == N, qp.stages[k]);
+  }
+  // Timed: projection + assembly of the projected QP (only with equalities), QP solve, expansion.
+  auto solveOnce = [&] {
+    if (neq > 0) {
+      for (int k = 0; k < N; ++k) {
+        projectionOk =
+            ocs2::computeEqualityProjection(nodes[k].equalities, nodes[k].projectionWorkspace,
+                                            nodes[k].projection) &&
+            projectionOk;
+        ocs2::assembleQpStage(nodes[k], false, qp.stages[k]);
+      }
+    }
+    status = box > 0 ? ipm.solve(qp, solution) : riccati.solve(qp, solution);
+    iterations = status.iterations;
+    for (int k = 0; k < N; ++k) {
+      ocs2::expandProjectedInput(nodes[k], solution.x[k], solution.u[k], fullInputs[k]);
+    }
+  };
+  pmpc::cli::progress("bench qp", "timing " + std::to_string(repeats) + " solves (N " +
+                                      std::to_string(N) + ", nx " + std::to_string(nx) + ", nu " +
+                                      std::to_string(nu) + ", neq " + std::to_string(neq) +
+                                      ", box " + std::to_string(box) + ")");
+  const auto stats = pmpc::cli::timeRepeated(warmup, repeats, solveOnce);
+  if (!projectionOk) {
+    throw std::runtime_error("bench qp: an equality projection failed (rank deficient)");
+  }
+  if (!status.success) {
+    throw std::runtime_error("bench qp: the QP solve failed: " + status.message);
+  }
+  double equalityResidual = 0.0;
+  for (int k = 0; k < N; ++k) {
+    const auto& g = nodes[k].equalities;
+    if (g.f.size() > 0) {
+      const ocs2::vector_t r = g.f + g.dfdx * solution.x[k] + g.dfdu * fullInputs[k];
+      equalityResidual = std::max(equalityResidual, r.lpNorm<Eigen::Infinity>());
+    }
   }
   nlohmann::json result = pmpc::cli::toJson(stats);
   result["kkt_residual"] = ocs2::computeKktResidual(qp, solution).max();
+  result["equality_residual"] = equalityResidual;
+  result["iterations"] = iterations;
   result["N"] = N;
   result["nx"] = nx;
   result["nu"] = nu;
   result["neq"] = neq;
   result["box"] = box;
-  result["solver"] = "riccati";
+  result["solver"] = box > 0 ? "riccati_interior_point" : "riccati";
   pmpc::cli::printResult(result);
   return 0;
 }

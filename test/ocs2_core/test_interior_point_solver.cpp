@@ -1,0 +1,124 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "kkt_reference.h"
+#include "ocs2_core/qp/interior_point_solver.h"
+#include "ocs2_core/qp/random_ocp_qp.h"
+
+using namespace ocs2;
+
+namespace {
+
+/// Active-set oracle: impose the rows the interior point found active as equalities, solve that
+/// KKT system with UMFPACK, and verify it is the optimum of the inequality-constrained QP
+/// (primal feasible for all rows, multipliers of active rows >= 0). Strict convexity makes it
+/// the unique optimum, so the interior-point solution must match it.
+void checkAgainstActiveSetOracle(const OcpQp& qp, const OcpQpSolution& sol) {
+  const int N = qp.horizon();
+  std::vector<std::vector<int>> active(N + 1);
+  int numActive = 0;
+  for (int k = 0; k <= N; ++k) {
+    for (int i = 0; i < sol.s[k].size(); ++i) {
+      if (sol.z[k][i] > sol.s[k][i]) {
+        active[k].push_back(i);
+        ++numActive;
+      }
+    }
+  }
+  const OcpQpSolution ref = test::solveKktWithUmfpack(qp, active);
+  double minSlack = 1e9;
+  double minDual = 1e9;
+  for (int k = 0; k <= N; ++k) {
+    const OcpQpStage& st = qp.stages[k];
+    if (st.c.size() == 0)
+      continue;
+    const vector_t c = st.Cx * ref.x[k] + st.Cu * ref.u[k] + st.c;
+    minSlack = std::min(minSlack, c.minCoeff());
+    for (int i : active[k])
+      minDual = std::min(minDual, ref.z[k][i]);
+  }
+  EXPECT_GT(numActive, 0);
+  EXPECT_GT(minSlack, -1e-9) << "oracle point infeasible: wrong active set";
+  EXPECT_GT(minDual, -1e-9) << "oracle multiplier negative: wrong active set";
+  double dx = 0.0;
+  double du = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    dx = std::max(dx, (sol.x[k] - ref.x[k]).lpNorm<Eigen::Infinity>());
+    if (sol.u[k].size() > 0)
+      du = std::max(du, (sol.u[k] - ref.u[k]).lpNorm<Eigen::Infinity>());
+  }
+  EXPECT_LT(dx, 1e-7);
+  EXPECT_LT(du, 1e-7);
+  const OcpQpKktResidual res = computeKktResidual(qp, sol);
+  std::cout << "active rows " << numActive << ", KKT residual " << res.max() << " (stat "
+            << res.stationarity << " dyn " << res.dynamics << " ineq " << res.inequality
+            << " compl " << res.complementarity << ")\n";
+  EXPECT_LT(res.max(), 1e-7);
+}
+
+}  // namespace
+
+TEST(InteriorPointSolver, BoxConstrainedInputsMatchActiveSetOracle) {
+  std::mt19937 rng(21);
+  for (const auto& [nx, nu] : {std::pair{4, 2}, std::pair{12, 6}}) {
+    const int N = 20;
+    const OcpQpDims dims = OcpQpDims::uniform(N, nx, nu, 2 * nu);
+    OcpQpDims boxDims = dims;
+    boxDims.nc[N] = 0;
+    OcpQp qp = makeRandomOcpQp(boxDims, rng, nu, 0.3);
+    InteriorPointSolver solver(boxDims);
+    OcpQpSolution sol;
+    sol.resize(boxDims);
+    const QpStatus status = solver.solve(qp, sol);
+    ASSERT_TRUE(status.success) << status.message;
+    std::cout << "iterations " << status.iterations << "\n";
+    checkAgainstActiveSetOracle(qp, sol);
+  }
+}
+
+TEST(InteriorPointSolver, GeneralStateInputRowsMatchActiveSetOracle) {
+  std::mt19937 rng(8);
+  const int N = 15, nx = 5, nu = 3, m = 4;
+  OcpQpDims dims = OcpQpDims::uniform(N, nx, nu, m);
+  OcpQp qp = makeRandomOcpQp(OcpQpDims::uniform(N, nx, nu, 0), rng);
+  std::uniform_real_distribution<double> U(-1, 1);
+  OcpQp constrained;
+  constrained.resize(dims);
+  for (int k = 0; k <= N; ++k) {
+    OcpQpStage& s = constrained.stages[k];
+    const OcpQpStage& o = qp.stages[k];
+    s.A = o.A;
+    s.B = o.B;
+    s.b = o.b;
+    s.Q = o.Q;
+    s.R = o.R;
+    s.S = o.S;
+    s.q = o.q * 3.0;
+    s.r = o.r * 3.0;
+    for (int i = 0; i < s.Cx.size(); ++i)
+      s.Cx.data()[i] = U(rng);
+    for (int i = 0; i < s.Cu.size(); ++i)
+      s.Cu.data()[i] = U(rng);
+    s.c.setConstant(0.5);  // x = 0, u = 0 strictly feasible
+  }
+  constrained.x0 = qp.x0 * 0.1;
+  InteriorPointSolver solver(dims);
+  OcpQpSolution sol;
+  sol.resize(dims);
+  const QpStatus status = solver.solve(constrained, sol);
+  ASSERT_TRUE(status.success) << status.message;
+  checkAgainstActiveSetOracle(constrained, sol);
+}
+
+TEST(InteriorPointSolver, WithoutRowsEqualsRiccati) {
+  std::mt19937 rng(1);
+  const OcpQpDims dims = OcpQpDims::uniform(10, 4, 2);
+  const OcpQp qp = makeRandomOcpQp(dims, rng);
+  InteriorPointSolver ipm(dims);
+  OcpQpSolution a;
+  a.resize(dims);
+  ASSERT_TRUE(ipm.solve(qp, a).success);
+  const OcpQpSolution ref = test::solveKktWithUmfpack(qp);
+  EXPECT_LT((a.u[3] - ref.u[3]).norm(), 1e-10);
+}
