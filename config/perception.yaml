@@ -26,6 +26,7 @@ segmentation:             # eq. (6.3) and boundaries
     max_iterations: 200
     probability: 0.99
     max_planes: 8
+    hypothesis_points: 800     # hypotheses scored on an evenly strided subset of this size
 
 sdf:                      # section 6.3.3
   vertical_margin: 0.02   # added to non-steppable cells before the SDF [m]

@@ -59,6 +59,37 @@ int inpaintWithBorderMinimum(Layer& height) {
   return filled;
 }
 
+namespace {
+inline void sortPair(float& a, float& b) {
+  const float lo = std::min(a, b);
+  b = std::max(a, b);
+  a = lo;
+}
+/// Median of 9 values by the classic 19 compare-exchange network (no branches, no NaN allowed).
+inline float medianOf9(float* p) {
+  sortPair(p[1], p[2]);
+  sortPair(p[4], p[5]);
+  sortPair(p[7], p[8]);
+  sortPair(p[0], p[1]);
+  sortPair(p[3], p[4]);
+  sortPair(p[6], p[7]);
+  sortPair(p[1], p[2]);
+  sortPair(p[4], p[5]);
+  sortPair(p[7], p[8]);
+  sortPair(p[0], p[3]);
+  sortPair(p[5], p[8]);
+  sortPair(p[4], p[7]);
+  sortPair(p[3], p[6]);
+  sortPair(p[1], p[4]);
+  sortPair(p[2], p[5]);
+  sortPair(p[4], p[7]);
+  sortPair(p[4], p[2]);
+  sortPair(p[6], p[4]);
+  sortPair(p[4], p[2]);
+  return p[4];
+}
+}  // namespace
+
 void medianFilter3x3(const Layer& in, Layer& out) {
   const int rows = static_cast<int>(in.rows());
   const int cols = static_cast<int>(in.cols());
@@ -75,6 +106,10 @@ void medianFilter3x3(const Layer& in, Layer& out) {
             window[n++] = h;
           }
         }
+      }
+      if (n == 9) {
+        out(i, j) = medianOf9(window);
+        continue;
       }
       if (n == 0) {
         out(i, j) = std::numeric_limits<float>::quiet_NaN();

@@ -36,6 +36,7 @@ PerceptionParams readParams(const config::ConfigNode& root) {
   p.segmentation.ransac.maxIterations = ransac.getInt("max_iterations", {1, 1e6});
   p.segmentation.ransac.probability = ransac.getDouble("probability", {0.5, 1.0});
   p.segmentation.ransac.maxPlanes = ransac.getInt("max_planes", {1, 1000});
+  p.segmentation.ransac.maxHypothesisPoints = ransac.getInt("hypothesis_points", {3, 1e7});
   ransac.finish();
   segmentation.finish();
 

@@ -154,13 +154,6 @@ class Segmenter {
 
   /// Contours with holes of every accepted region, plus the margin-shrunk version.
   void extractBoundaries() {
-    const int k = std::max(1, params_.contourUpsampling);
-    const int marginPixels = static_cast<int>(std::lround(params_.margin / grid_.resolution * k));
-    const cv::Mat kernel =
-        marginPixels > 0
-            ? cv::getStructuringElement(cv::MORPH_ELLIPSE,
-                                        cv::Size(2 * marginPixels + 1, 2 * marginPixels + 1))
-            : cv::Mat();
     for (std::size_t index = 0; index < result_.regions.size(); ++index) {
       const CellBox& box = boxes_[index];
       PlanarRegion& region = result_.regions[index];
@@ -176,6 +169,13 @@ class Segmenter {
           }
         }
       }
+      // Finer contours for small regions, where half a cell matters; large regions (bounding
+      // box over ~120 x 120 cells) use a coarser mask to bound the cost: the contour error is
+      // 0.5 / k cells.
+      const double boxCells = static_cast<double>(crop.rows) * crop.cols;
+      const int k = std::clamp(static_cast<int>(std::sqrt(250000.0 / boxCells)), 1,
+                               std::max(1, params_.contourUpsampling));
+      const int marginPixels = static_cast<int>(std::lround(params_.margin / grid_.resolution * k));
       cv::Mat fine;
       if (k > 1) {
         cv::resize(crop, fine, cv::Size(), k, k, cv::INTER_NEAREST);
@@ -186,6 +186,8 @@ class Segmenter {
       region.shrunkBoundary = region.boundary;
       region.marginApplied = false;
       if (marginPixels > 0) {
+        const cv::Mat kernel = cv::getStructuringElement(
+            cv::MORPH_ELLIPSE, cv::Size(2 * marginPixels + 1, 2 * marginPixels + 1));
         cv::Mat eroded;
         cv::erode(fine, eroded, kernel);
         // Keep the margin only if at least one cell's area survives (small stones must stay).
@@ -206,7 +208,7 @@ class Segmenter {
                              int k) const {
     std::vector<std::vector<cv::Point>> contours;
     std::vector<cv::Vec4i> hierarchy;
-    cv::findContours(fine.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+    cv::findContours(fine, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
     int best = -1;
     double bestArea = -1.0;
     for (std::size_t i = 0; i < contours.size(); ++i) {

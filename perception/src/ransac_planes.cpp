@@ -30,10 +30,21 @@ std::vector<std::vector<int>> findPlanesRansac(const std::vector<Eigen::Vector3d
   const int minInliers = std::max(3, params.minInliers);
   while (static_cast<int>(planes.size()) < params.maxPlanes &&
          static_cast<int>(remaining.size()) >= minInliers) {
+    // Hypotheses on an evenly strided subset (deterministic), inliers from all remaining points.
+    std::vector<int> subset;
+    const std::size_t budget = static_cast<std::size_t>(std::max(3, params.maxHypothesisPoints));
+    if (remaining.size() > budget) {
+      subset.reserve(budget);
+      for (std::size_t k = 0; k < budget; ++k) {
+        subset.push_back(remaining[k * remaining.size() / budget]);
+      }
+    } else {
+      subset = remaining;
+    }
     // random = false: PCL seeds the model's sample generator with a fixed value (12345), so the
     // hypotheses, and hence the result, are deterministic.
     pcl::SampleConsensusModelPlane<pcl::PointXYZ>::Ptr model(
-        new pcl::SampleConsensusModelPlane<pcl::PointXYZ>(cloud, remaining, false));
+        new pcl::SampleConsensusModelPlane<pcl::PointXYZ>(cloud, subset, false));
     pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, params.distanceThreshold);
     ransac.setMaxIterations(params.maxIterations);
     ransac.setProbability(params.probability);
@@ -41,7 +52,14 @@ std::vector<std::vector<int>> findPlanesRansac(const std::vector<Eigen::Vector3d
       break;
     }
     pcl::Indices inliers;
-    ransac.getInliers(inliers);
+    if (subset.size() == remaining.size()) {
+      ransac.getInliers(inliers);
+    } else {
+      Eigen::VectorXf coefficients;
+      ransac.getModelCoefficients(coefficients);
+      model->setIndices(remaining);
+      model->selectWithinDistance(coefficients, params.distanceThreshold, inliers);
+    }
     if (static_cast<int>(inliers.size()) < minInliers) {
       break;
     }

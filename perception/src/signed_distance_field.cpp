@@ -11,51 +11,53 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-/// 1D distance transform with the cell-border metric (6.44), in cell units scaled by r^2:
-///   out[p] = min_q f[q] + r^2 d(p, q),  d(p, q) = (|p - q| - 1/2)^2 for p != q, 0 for p = q.
+/// 1D distance transform with the cell-border metric (6.44), in cell units (f already divided by
+/// r^2):  out[p] = min_q f[q] + d(p, q),  d(p, q) = (|p - q| - 1/2)^2 for p != q, 0 for p = q.
 /// For q < p the cost is the parabola centred at q evaluated at p - 1/2, for q > p evaluated at
 /// p + 1/2; evaluating the lower envelope of ALL parabolas at p -/+ 1/2 only over-estimates the
-/// wrong-side terms, so out[p] = min(f[p], E(p - 1/2), E(p + 1/2)) is exact.
-void distanceTransform1d(const double* f, int n, double r2, double* out, int* v, double* z) {
+/// wrong-side terms, so out[p] = min(f[p], E(p - 1/2), E(p + 1/2)) is exact. E is evaluated once
+/// at the n + 1 half-integer points. `halfInverse[d]` = 1 / (2 d) replaces the division.
+void distanceTransform1d(const double* f, int n, double* out, DistanceTransformScratch& s) {
+  int* v = s.index.data();
+  double* z = s.bound.data();
+  double* g = s.offset.data();
+  double* e = s.envelope.data();
+  const double* halfInverse = s.halfInverse.data();
   int k = -1;
   for (int q = 0; q < n; ++q) {
     if (!(f[q] < kInfinity)) {
       continue;
     }
-    const double fq = f[q] + r2 * q * q;
-    double s = -kInfinity;
+    const double gq = f[q] + static_cast<double>(q) * q;
+    double bound = -kInfinity;
     while (k >= 0) {
-      const int vk = v[k];
-      s = (fq - (f[vk] + r2 * vk * vk)) / (2.0 * r2 * (q - vk));
-      if (s > z[k]) {
+      bound = (gq - g[k]) * halfInverse[q - v[k]];
+      if (bound > z[k]) {
         break;
       }
       --k;
     }
     ++k;
     v[k] = q;
-    z[k] = k == 0 ? -kInfinity : s;
+    g[k] = gq;
+    z[k] = k == 0 ? -kInfinity : bound;
   }
   if (k < 0) {
     std::fill(out, out + n, kInfinity);
     return;
   }
-  const int last = k;
-  z[last + 1] = kInfinity;
-  int left = 0;
-  int right = 0;
+  z[k + 1] = kInfinity;
+  int j = 0;
+  for (int m = 0; m <= n; ++m) {
+    const double x = m - 0.5;
+    while (z[j + 1] < x) {
+      ++j;
+    }
+    const double d = x - v[j];
+    e[m] = f[v[j]] + d * d;
+  }
   for (int p = 0; p < n; ++p) {
-    const double xl = p - 0.5;
-    const double xr = p + 0.5;
-    while (z[left + 1] < xl) {
-      ++left;
-    }
-    while (z[right + 1] < xr) {
-      ++right;
-    }
-    const double dl = xl - v[left];
-    const double dr = xr - v[right];
-    out[p] = std::min({f[p], f[v[left]] + r2 * dl * dl, f[v[right]] + r2 * dr * dr});
+    out[p] = std::min({f[p], e[p], e[p + 1]});
   }
 }
 
@@ -114,27 +116,35 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
   values_.resize(layerSize * sizeZ_);
   gradients_.resize(values_.size());
   layerCost_.resize(layerSize);
-  const int longest = std::max(sizeX_, sizeY_);
-  lineIn_.resize(static_cast<std::size_t>(longest));
-  lineOut_.resize(static_cast<std::size_t>(longest));
-  envelopeIndex_.resize(static_cast<std::size_t>(longest));
-  envelopeBound_.resize(static_cast<std::size_t>(longest) + 1);
-  const double r2 = r * r;
+  const auto longest = static_cast<std::size_t>(std::max(sizeX_, sizeY_));
+  lineIn_.resize(longest);
+  lineOut_.resize(longest);
+  scratch_.index.resize(longest);
+  scratch_.bound.resize(longest + 1);
+  scratch_.offset.resize(longest);
+  scratch_.envelope.resize(longest + 1);
+  if (scratch_.halfInverse.size() < longest) {
+    scratch_.halfInverse.resize(longest);
+    scratch_.halfInverse[0] = 0.0;
+    for (std::size_t d = 1; d < longest; ++d) {
+      scratch_.halfInverse[d] = 0.5 / static_cast<double>(d);
+    }
+  }
+  // Costs in cell units (divided by r^2): the transforms then need no scaling.
+  const double inverseR2 = 1.0 / (r * r);
 
   // 2D transform (6.43) of layerCost_ in place: along y (contiguous rows), then along x.
   auto transform2d = [&]() {
     for (int i = 0; i < sizeX_; ++i) {
       double* row = layerCost_.data() + static_cast<std::size_t>(i) * sizeY_;
       std::copy(row, row + sizeY_, lineIn_.data());
-      distanceTransform1d(lineIn_.data(), sizeY_, r2, row, envelopeIndex_.data(),
-                          envelopeBound_.data());
+      distanceTransform1d(lineIn_.data(), sizeY_, row, scratch_);
     }
     for (int j = 0; j < sizeY_; ++j) {
       for (int i = 0; i < sizeX_; ++i) {
         lineIn_[static_cast<std::size_t>(i)] = layerCost_[static_cast<std::size_t>(i) * sizeY_ + j];
       }
-      distanceTransform1d(lineIn_.data(), sizeX_, r2, lineOut_.data(), envelopeIndex_.data(),
-                          envelopeBound_.data());
+      distanceTransform1d(lineIn_.data(), sizeX_, lineOut_.data(), scratch_);
       for (int i = 0; i < sizeX_; ++i) {
         layerCost_[static_cast<std::size_t>(i) * sizeY_ + j] =
             lineOut_[static_cast<std::size_t>(i)];
@@ -150,11 +160,11 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
     if (z > minHeight) {
       for (std::size_t c = 0; c < layerSize; ++c) {
         const double dz = std::max(0.0, z - heights_[c]);
-        layerCost_[c] = dz * dz;
+        layerCost_[c] = dz * dz * inverseR2;
       }
       transform2d();
       for (std::size_t c = 0; c < layerSize; ++c) {
-        layer[c] = static_cast<float>(std::sqrt(layerCost_[c]));
+        layer[c] = static_cast<float>(r * std::sqrt(layerCost_[c]));
       }
     } else {
       std::fill(layer, layer + layerSize, 0.0F);
@@ -163,11 +173,11 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
     if (z < maxHeight) {
       for (std::size_t c = 0; c < layerSize; ++c) {
         const double dz = std::max(0.0, heights_[c] - z);
-        layerCost_[c] = dz * dz;
+        layerCost_[c] = dz * dz * inverseR2;
       }
       transform2d();
       for (std::size_t c = 0; c < layerSize; ++c) {
-        layer[c] -= static_cast<float>(std::sqrt(layerCost_[c]));
+        layer[c] -= static_cast<float>(r * std::sqrt(layerCost_[c]));
       }
     }
   }
@@ -177,22 +187,26 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
 void SignedDistanceField::computeGradients() {
   // Central differences between neighbouring voxels, one-sided at the grid border.
   const float inverse = static_cast<float>(1.0 / resolution_);
-  auto difference = [&](int i, int j, int k, int di, int dj, int dk, int size, int at) {
-    const int lo = std::max(0, at - 1);
-    const int hi = std::min(size - 1, at + 1);
-    if (hi == lo) {
+  const std::ptrdiff_t strideY = 1;
+  const std::ptrdiff_t strideX = sizeY_;
+  const std::ptrdiff_t strideZ = static_cast<std::ptrdiff_t>(sizeX_) * sizeY_;
+  // Difference quotient along one axis at position `at` of `size` voxels.
+  auto along = [inverse](const float* v, int at, int size, std::ptrdiff_t stride) {
+    if (size < 2) {
       return 0.0F;
     }
-    const float a = values_[index(i + di * (lo - at), j + dj * (lo - at), k + dk * (lo - at))];
-    const float b = values_[index(i + di * (hi - at), j + dj * (hi - at), k + dk * (hi - at))];
-    return (b - a) * inverse / static_cast<float>(hi - lo);
+    const int lo = at > 0 ? -1 : 0;
+    const int hi = at + 1 < size ? 1 : 0;
+    return (v[hi * stride] - v[lo * stride]) * inverse / static_cast<float>(hi - lo);
   };
   for (int k = 0; k < sizeZ_; ++k) {
     for (int i = 0; i < sizeX_; ++i) {
+      const std::size_t base = index(i, 0, k);
       for (int j = 0; j < sizeY_; ++j) {
-        gradients_[index(i, j, k)] = Eigen::Vector3f(difference(i, j, k, 1, 0, 0, sizeX_, i),
-                                                     difference(i, j, k, 0, 1, 0, sizeY_, j),
-                                                     difference(i, j, k, 0, 0, 1, sizeZ_, k));
+        const float* v = values_.data() + base + j;
+        gradients_[base + j] =
+            Eigen::Vector3f(along(v, i, sizeX_, strideX), along(v, j, sizeY_, strideY),
+                            along(v, k, sizeZ_, strideZ));
       }
     }
   }

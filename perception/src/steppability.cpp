@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "pmpc_perception/plane_fit.h"
-
 namespace pmpc::perception {
 
 void computeSteppability(const GridGeometry& grid, const Layer& height,
@@ -14,41 +12,52 @@ void computeSteppability(const GridGeometry& grid, const Layer& height,
   steppability.setZero(rows, cols);
   const double r = grid.resolution;
   const double maxVariance = params.maxNormalStdDev * params.maxNormalStdDev;
-  for (int i = 0; i < rows; ++i) {
-    for (int j = 0; j < cols; ++j) {
+  // Full 3x3 window of cell centres (x, y in {-r, 0, r}): the x-y block of the covariance (6.1)
+  // is a I with a = 2 r^2 / 3 and E[x] = E[y] = 0. With c = cov(x, z), d = cov(y, z),
+  // e = var(z), the horizontal direction orthogonal to (c, d) is an eigenvector (eigenvalue a);
+  // the other two live in span{(c, d, 0), e_z}: [[a, rho], [rho, e]], rho = |(c, d)|. Its smaller
+  // eigenvalue lambda <= a is the smallest of Sigma, with eigenvector ~ (-c, -d, a - lambda).
+  const double a = 2.0 * r * r / 3.0;
+  for (int i = 1; i + 1 < rows; ++i) {
+    for (int j = 1; j + 1 < cols; ++j) {
       const float hc = height(i, j);
-      if (!std::isfinite(hc)) {
-        continue;
-      }
-      // Moments (6.1) of the 3x3 neighbourhood, relative to the centre cell.
-      int n = 0;
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      Eigen::Matrix3d sumOuter = Eigen::Matrix3d::Zero();
-      for (int di = -1; di <= 1; ++di) {
+      double sumZ = 0.0;
+      double sumZ2 = 0.0;
+      double sumXZ = 0.0;
+      double sumYZ = 0.0;
+      bool complete = std::isfinite(hc);
+      for (int di = -1; di <= 1 && complete; ++di) {
         for (int dj = -1; dj <= 1; ++dj) {
-          const int ni = i + di;
-          const int nj = j + dj;
-          if (ni < 0 || ni >= rows || nj < 0 || nj >= cols) {
-            continue;
-          }
-          const float h = height(ni, nj);
+          const float h = height(i + di, j + dj);
           if (!std::isfinite(h)) {
-            continue;
+            complete = false;  // (6.2) uses the full N = 9 neighbourhood
+            break;
           }
-          const Eigen::Vector3d c(di * r, dj * r, static_cast<double>(h) - hc);
-          sum += c;
-          sumOuter.noalias() += c * c.transpose();
-          ++n;
+          const double z = static_cast<double>(h) - hc;  // relative: no cancellation
+          sumZ += z;
+          sumZ2 += z * z;
+          sumXZ += di * r * z;
+          sumYZ += dj * r * z;
         }
       }
-      if (n < 9) {
-        continue;  // (6.2) uses the full N = 9 neighbourhood: map edges and NaN neighbours fail
+      if (!complete) {
+        continue;
       }
-      const Eigen::Vector3d mu = sum / n;
-      const Eigen::Matrix3d covariance = sumOuter / n - mu * mu.transpose();
-      const PlaneFit fit = planeFromCovariance(mu, covariance, n);
-      const bool steppable =
-          fit.normalStdDev * fit.normalStdDev <= maxVariance && fit.normal.z() >= params.minNormalZ;
+      const double meanZ = sumZ / 9.0;
+      const double c = sumXZ / 9.0;
+      const double d = sumYZ / 9.0;
+      const double e = std::max(0.0, sumZ2 / 9.0 - meanZ * meanZ);
+      const double rho2 = c * c + d * d;
+      const double half = 0.5 * (a - e);
+      const double lambda = 0.5 * (a + e) - std::sqrt(half * half + rho2);
+      double normalZ = 1.0;
+      if (rho2 > 0.0) {
+        const double nz = a - lambda;
+        normalZ = nz / std::sqrt(rho2 + nz * nz);
+      } else if (e > a) {
+        normalZ = 0.0;  // vertical structure: the smallest-variance direction is horizontal
+      }
+      const bool steppable = std::max(0.0, lambda) <= maxVariance && normalZ >= params.minNormalZ;
       steppability(i, j) = steppable ? 1.0F : 0.0F;
     }
   }

@@ -8,6 +8,7 @@
 #include "perceptive_mpc/pmpc_paths.h"
 #include "pmpc_perception/elevation_map.h"
 #include "pmpc_perception/map_filters.h"
+#include "pmpc_perception/plane_fit.h"
 #include "pmpc_perception/png_terrain.h"
 #include "pmpc_perception/steppability.h"
 
@@ -230,6 +231,44 @@ TEST(Steppability, NoiseOf2cmKeepsMostCellsSteppableAStepIsNot) {
     EXPECT_EQ(s(17, j), 1.0F);
     EXPECT_EQ(s(22, j), 1.0F);
   }
+}
+
+TEST(Steppability, ClosedFormMatchesEigenDecompositionOfTheCovariance) {
+  // Reference: eq. (6.1) accumulated point by point, smallest eigenpair by Eigen's solver.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const GridGeometry g = grid(3, 3);
+  int steppable = 0;
+  int compared = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const double slopeX = 0.8 * u(rng);
+    const double slopeY = 0.8 * u(rng);
+    const double roughness = 0.04 * std::abs(u(rng));
+    Layer h(3, 3);
+    MomentAccumulator moments;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        h(i, j) = static_cast<float>(slopeX * i * 0.04 + slopeY * j * 0.04 + roughness * u(rng));
+        moments.add(Eigen::Vector3d(0.04 * i, 0.04 * j, h(i, j)));
+      }
+    }
+    const PlaneFit fit = moments.fit();
+    const SteppabilityParams params;
+    // Skip windows whose reference lies within round-off of a threshold.
+    if (std::abs(fit.normalStdDev - params.maxNormalStdDev) < 1e-6 ||
+        std::abs(fit.normal.z() - params.minNormalZ) < 1e-6) {
+      continue;
+    }
+    const bool expected =
+        fit.normalStdDev <= params.maxNormalStdDev && fit.normal.z() >= params.minNormalZ;
+    Layer s;
+    computeSteppability(g, h, params, s);
+    EXPECT_EQ(s(1, 1) > 0.5F, expected) << "trial " << trial;
+    steppable += expected ? 1 : 0;
+    ++compared;
+  }
+  EXPECT_GT(steppable, compared / 5);
+  EXPECT_LT(steppable, compared * 4 / 5);
 }
 
 TEST(Steppability, NanCellsAreNotSteppable) {

@@ -8,6 +8,15 @@
 
 namespace pmpc::perception {
 
+/// Work arrays of the 1D lower-envelope distance transform (sized to the longest grid line).
+struct DistanceTransformScratch {
+  std::vector<int> index;           ///< parabola centres of the envelope
+  std::vector<double> bound;        ///< envelope breakpoints
+  std::vector<double> offset;       ///< f[q] + q^2 of each envelope parabola
+  std::vector<double> envelope;     ///< envelope at the half-integer points
+  std::vector<double> halfInverse;  ///< 1 / (2 d)
+};
+
 /// Dense signed distance field of a 2.5D elevation map (Appendix A, eqs. 6.40-6.44).
 ///
 /// Voxel centres: x, y at the centres of the map cells inside the requested box, z every
@@ -64,8 +73,7 @@ class SignedDistanceField {
   std::vector<double> layerCost_;
   std::vector<double> lineIn_;
   std::vector<double> lineOut_;
-  std::vector<int> envelopeIndex_;
-  std::vector<double> envelopeBound_;
+  DistanceTransformScratch scratch_;
 };
 
 }  // namespace pmpc::perception
