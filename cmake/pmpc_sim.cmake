@@ -39,12 +39,17 @@ if(TARGET pmpc_model)
     sim_ode/src/robot_collision_shapes.cpp
     sim_ode/src/sim_world.cpp
     sim_ode/src/stand_controller.cpp
-    sim_ode/src/anymal_sim.cpp)
-  target_link_libraries(pmpc_sim PUBLIC pmpc_model PRIVATE ${urdfdom_LIBRARIES})
+    sim_ode/src/anymal_sim.cpp
+    sim_ode/src/sim_config_loader.cpp)
+  target_link_libraries(pmpc_sim PUBLIC pmpc_model PRIVATE pmpc_config ${urdfdom_LIBRARIES})
   target_include_directories(pmpc_sim SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
   pmpc_add_gtest(test_sim_world
-    SOURCES test/sim_ode/test_sim_world.cpp
-    LIBS ${PMPC_SIM_TEST_LIBS} pmpc_model)
+    SOURCES test/sim_ode/test_sim_world.cpp test/sim_ode/test_sim_config.cpp
+    LIBS ${PMPC_SIM_TEST_LIBS} pmpc_model pmpc_config)
+
+  list(APPEND PMPC_CLI_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_scenario_stand.cpp
+                               ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_sim.cpp)
+  list(APPEND PMPC_CLI_LIBRARIES pmpc_sim pmpc_model)
 endif()
 
 foreach(test_target test_sim_terrain test_sim_contact test_sim_world)
