@@ -134,20 +134,28 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
   const double inverseR2 = 1.0 / (r * r);
 
   // 2D transform (6.43) of layerCost_ in place: along y (contiguous rows), then along x.
+  // distanceTransform1d may run in place (it reads f[p] before writing out[p]); lines without any
+  // positive cost stay zero and are skipped.
   auto transform2d = [&]() {
     for (int i = 0; i < sizeX_; ++i) {
       double* row = layerCost_.data() + static_cast<std::size_t>(i) * sizeY_;
-      std::copy(row, row + sizeY_, lineIn_.data());
-      distanceTransform1d(lineIn_.data(), sizeY_, row, scratch_);
+      if (*std::max_element(row, row + sizeY_) > 0.0) {
+        distanceTransform1d(row, sizeY_, row, scratch_);
+      }
     }
     for (int j = 0; j < sizeY_; ++j) {
+      double largest = 0.0;
       for (int i = 0; i < sizeX_; ++i) {
-        lineIn_[static_cast<std::size_t>(i)] = layerCost_[static_cast<std::size_t>(i) * sizeY_ + j];
+        const double value = layerCost_[static_cast<std::size_t>(i) * sizeY_ + j];
+        lineIn_[static_cast<std::size_t>(i)] = value;
+        largest = std::max(largest, value);
+      }
+      if (!(largest > 0.0)) {
+        continue;
       }
       distanceTransform1d(lineIn_.data(), sizeX_, lineOut_.data(), scratch_);
       for (int i = 0; i < sizeX_; ++i) {
-        layerCost_[static_cast<std::size_t>(i) * sizeY_ + j] =
-            lineOut_[static_cast<std::size_t>(i)];
+        layerCost_[static_cast<std::size_t>(i) * sizeY_ + j] = lineOut_[static_cast<std::size_t>(i)];
       }
     }
   };

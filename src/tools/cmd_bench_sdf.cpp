@@ -50,9 +50,9 @@ int runBenchSdf(const std::vector<std::string>& args) {
   const Eigen::VectorXd c = parser.getVector("center", 2);
   double ground = map.heightAt(c(0), c(1));
   ground = std::isfinite(ground) ? ground : 0.0;
-  const Eigen::Vector3d boxMin(c(0) - 0.5 * nxy * r + 1e-9, c(1) - 0.5 * nxy * r + 1e-9,
-                               ground - 0.3);
-  const Eigen::Vector3d boxMax(boxMin.x() + (nxy - 1) * r + 1e-6, boxMin.y() + (nxy - 1) * r + 1e-6,
+  // Box edges on cell borders: exactly nxy x nxy cell centres inside, nz layers.
+  const Eigen::Vector3d boxMin(c(0) - 0.5 * nxy * r, c(1) - 0.5 * nxy * r, ground - 0.3);
+  const Eigen::Vector3d boxMax(boxMin.x() + nxy * r - 1e-6, boxMin.y() + nxy * r - 1e-6,
                                boxMin.z() + (nz - 1) * r + 1e-6);
   SignedDistanceField sdf;
   pmpc::cli::progress("bench sdf", "timing " + std::to_string(repeats) + " builds");
