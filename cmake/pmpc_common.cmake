@@ -6,10 +6,11 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/pmpc_paths.h.in
                ${PMPC_GENERATED_INCLUDE_DIR}/perceptive_mpc/pmpc_paths.h @ONLY)
 
 # Warnings as errors for our own targets only (never for Debian's headers, pulled in as SYSTEM).
+# No -Wnull-dereference: at -O2 GCC 12 reports false positives from inside Eigen's allocators.
 function(pmpc_strict_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                                            -Wold-style-cast -Wcast-align -Wunused -Woverloaded-virtual
-                                           -Wnull-dereference -Wformat=2 -Werror)
+                                           -Wformat=2 -Werror)
 endfunction()
 
 # pmpc_add_library(<name> SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...] [INCLUDE_DIRS ...])
