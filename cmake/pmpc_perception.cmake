@@ -29,6 +29,9 @@ pmpc_add_library(pmpc_perception
   PRIVATE_LIBS ${OpenCV_LIBS} ${PCL_LIBRARIES})
 target_include_directories(pmpc_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 target_compile_definitions(pmpc_perception PRIVATE ${PCL_DEFINITIONS})
+# sqrt of the (never negative) squared distances without the errno branch: lets the SDF loops
+# vectorise. Nothing in this library reads errno.
+target_compile_options(pmpc_perception PRIVATE -fno-math-errno)
 
 pmpc_add_gtest(test_perception_map
   SOURCES test/perception/test_elevation_map.cpp

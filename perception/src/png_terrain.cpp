@@ -2,6 +2,7 @@
 #include "pmpc_perception/png_terrain.h"
 
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -18,6 +19,9 @@ ElevationMap loadElevationMapFromPng(const std::string& path, double resolution,
   if (!std::isfinite(heightScale) || !std::isfinite(heightOffset)) {
     throw std::invalid_argument("terrain PNG '" + path + "': height scale/offset must be finite");
   }
+  if (!std::ifstream(path).good()) {
+    throw std::runtime_error("terrain PNG '" + path + "' cannot be opened (missing or unreadable)");
+  }
   cv::Mat image;
   try {
     image = cv::imread(path, cv::IMREAD_UNCHANGED);
@@ -25,7 +29,7 @@ ElevationMap loadElevationMapFromPng(const std::string& path, double resolution,
     throw std::runtime_error("terrain PNG '" + path + "' could not be read: " + error.what());
   }
   if (image.empty()) {
-    throw std::runtime_error("terrain PNG '" + path + "' is missing or not a readable image");
+    throw std::runtime_error("terrain PNG '" + path + "' is not a readable image");
   }
   const int depth = image.depth();
   if (depth != CV_8U && depth != CV_16U) {

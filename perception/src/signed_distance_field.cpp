@@ -139,18 +139,18 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
   auto transform2d = [&]() {
     for (int i = 0; i < sizeX_; ++i) {
       double* row = layerCost_.data() + static_cast<std::size_t>(i) * sizeY_;
-      if (*std::max_element(row, row + sizeY_) > 0.0) {
+      if (std::any_of(row, row + sizeY_, [](double c) { return c > 0.0; })) {
         distanceTransform1d(row, sizeY_, row, scratch_);
       }
     }
     for (int j = 0; j < sizeY_; ++j) {
-      double largest = 0.0;
+      bool positive = false;
       for (int i = 0; i < sizeX_; ++i) {
         const double value = layerCost_[static_cast<std::size_t>(i) * sizeY_ + j];
         lineIn_[static_cast<std::size_t>(i)] = value;
-        largest = std::max(largest, value);
+        positive = positive || value > 0.0;
       }
-      if (!(largest > 0.0)) {
+      if (!positive) {
         continue;
       }
       distanceTransform1d(lineIn_.data(), sizeX_, lineOut_.data(), scratch_);
