@@ -196,7 +196,11 @@ std::optional<ConvexFootholdRegion> computeConvexFootholdRegion(
   ConvexFootholdRegion out;
   out.regionIndex = projection->regionIndex;
   out.planeToWorld = region.planeToWorld;
-  out.polygon = growConvexPolygon(region.boundary, projection->planePoint, params);
+  // Grow inside the margin-shrunk boundary (== boundary for regions too small for the margin),
+  // the same set the projection chose the point from.
+  const PolygonWithHoles& boundary =
+      region.shrunkBoundary.empty() ? region.boundary : region.shrunkBoundary;
+  out.polygon = growConvexPolygon(boundary, projection->planePoint, params);
   polygonToHalfSpaces(out.polygon, out.planeToWorld, out.A, out.b);
   return out;
 }

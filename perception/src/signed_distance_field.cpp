@@ -155,7 +155,8 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
       }
       distanceTransform1d(lineIn_.data(), sizeX_, lineOut_.data(), scratch_);
       for (int i = 0; i < sizeX_; ++i) {
-        layerCost_[static_cast<std::size_t>(i) * sizeY_ + j] = lineOut_[static_cast<std::size_t>(i)];
+        layerCost_[static_cast<std::size_t>(i) * sizeY_ + j] =
+            lineOut_[static_cast<std::size_t>(i)];
       }
     }
   };

@@ -1,6 +1,8 @@
 #include "pmpc_perception/terrain_model.h"
 
 #include <chrono>
+#include <cmath>
+#include <stdexcept>
 
 #include "pmpc_perception/map_filters.h"
 #include "pmpc_perception/plane_segmentation.h"
@@ -15,6 +17,23 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 }  // namespace
+
+AlignedBox boundingBoxWithMargin(const std::vector<Eigen::Vector3d>& points, double margin) {
+  if (points.empty() || !(margin >= 0.0) || !std::isfinite(margin)) {
+    throw std::invalid_argument("bounding box: need at least one point and a finite margin >= 0");
+  }
+  AlignedBox box{points.front(), points.front()};
+  for (const Eigen::Vector3d& p : points) {
+    if (!p.allFinite()) {
+      throw std::invalid_argument("bounding box: non-finite point");
+    }
+    box.min = box.min.cwiseMin(p);
+    box.max = box.max.cwiseMax(p);
+  }
+  box.min.array() -= margin;
+  box.max.array() += margin;
+  return box;
+}
 
 TerrainModelPtr buildTerrainModel(const ElevationMap& map, const PerceptionParams& params,
                                   const std::optional<AlignedBox>& sdfBox,

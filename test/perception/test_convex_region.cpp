@@ -94,6 +94,55 @@ TEST(FootholdProjection, PicksTheClosestRegionUnlessPenalised) {
   EXPECT_FALSE(projectOntoRegions({}, reference).has_value());
 }
 
+TEST(FootholdProjection, ClosestPointPerRegionMatchesDenseSamplingAndPenaltySelects) {
+  // Reference for (6.13): dense samples of every region's margin-shrunk area (a 5 mm lattice in
+  // each plane frame, kept if inside). Per region, the projected point must be at least as close
+  // as the closest sample, and at most a lattice step farther. Among the per-region candidates
+  // the cheapest by squared distance + penalty must be chosen.
+  const GridGeometry grid = test::squareGrid(1.6);
+  const auto result = test::segment(test::makeMap(grid, [](double x, double y) {
+    const bool stone =
+        std::abs(std::fmod(x, 0.4) - 0.2) < 0.12 && std::abs(std::fmod(y, 0.4) - 0.2) < 0.12;
+    return stone ? 0.25 + 0.1 * x : 0.0;
+  }));
+  ASSERT_GT(result.regions.size(), 5U);
+  std::vector<std::vector<Eigen::Vector3d>> samples(result.regions.size());
+  for (std::size_t r = 0; r < result.regions.size(); ++r) {
+    const PlanarRegion& region = result.regions[r];
+    for (double u = -1.7; u <= 1.7; u += 0.005) {
+      for (double v = -1.7; v <= 1.7; v += 0.005) {
+        if (isInside(region.shrunkBoundary, Eigen::Vector2d(u, v))) {
+          samples[r].push_back(region.toWorld(Eigen::Vector2d(u, v)));
+        }
+      }
+    }
+    ASSERT_FALSE(samples[r].empty());
+  }
+  const auto penalty = [](const Eigen::Vector3d& p) { return 0.5 * std::abs(p.x() - 0.8); };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.6);
+  for (int query = 0; query < 60; ++query) {
+    const Eigen::Vector3d reference(u(rng), u(rng), 0.3 * u(rng));
+    double bestCandidateCost = std::numeric_limits<double>::infinity();
+    for (std::size_t r = 0; r < result.regions.size(); ++r) {
+      const auto projected = projectOntoRegions({result.regions[r]}, reference);
+      ASSERT_TRUE(projected.has_value());
+      const double distance = (projected->point - reference).norm();
+      double sampled = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector3d& p : samples[r]) {
+        sampled = std::min(sampled, (p - reference).norm());
+      }
+      EXPECT_LE(distance, sampled + 1e-9) << "query " << query << " region " << r;
+      EXPECT_GE(distance, sampled - 0.0075) << "query " << query << " region " << r;
+      bestCandidateCost =
+          std::min(bestCandidateCost, distance * distance + penalty(projected->point));
+    }
+    const auto best = projectOntoRegions(result.regions, reference, penalty);
+    ASSERT_TRUE(best.has_value());
+    EXPECT_NEAR(best->cost, bestCandidateCost, 1e-12) << "query " << query;
+  }
+}
+
 TEST(ConvexRegionsOnTerrainPng, ThousandsOfRandomQueriesGiveValidConvexPolygons) {
   const ElevationMap map = loadElevationMapFromPng(
       std::string(pmpc::paths::kSourceDir) + "/test/perception/data/terrain.png", 0.04, 1.0);
@@ -108,7 +157,8 @@ TEST(ConvexRegionsOnTerrainPng, ThousandsOfRandomQueriesGiveValidConvexPolygons)
     const Eigen::Vector3d reference(ux(rng), uy(rng), uz(rng));
     const auto foothold = computeConvexFootholdRegion(result.regions, reference);
     ASSERT_TRUE(foothold.has_value());
-    const PlanarRegion& region = result.regions[static_cast<std::size_t>(foothold->regionIndex)];
+    const PlanarRegion& planar = result.regions[static_cast<std::size_t>(foothold->regionIndex)];
+    const PolygonWithHoles& region = planar.shrunkBoundary;
     const Polygon2d& polygon = foothold->polygon;
     ASSERT_EQ(polygon.size(), 16U);
     if (signedArea(polygon) <= 0.0) {
@@ -118,14 +168,14 @@ TEST(ConvexRegionsOnTerrainPng, ThousandsOfRandomQueriesGiveValidConvexPolygons)
     ASSERT_TRUE(isConvexCounterClockwise(polygon, 1e-12)) << "query " << query;
     for (std::size_t i = 0; i < polygon.size(); ++i) {
       const Eigen::Vector2d& v = polygon[i];
-      ASSERT_TRUE(isInside(region.boundary.outer, v)) << "query " << query;
-      for (const Polygon2d& hole : region.boundary.holes) {
+      ASSERT_TRUE(isInside(region.outer, v)) << "query " << query;
+      for (const Polygon2d& hole : region.holes) {
         ASSERT_FALSE(isInside(hole, v)) << "query " << query;
         ASSERT_FALSE(segmentCrossesRing(v, polygon[(i + 1) % polygon.size()], hole));
       }
-      ASSERT_FALSE(segmentCrossesRing(v, polygon[(i + 1) % polygon.size()], region.boundary.outer));
+      ASSERT_FALSE(segmentCrossesRing(v, polygon[(i + 1) % polygon.size()], region.outer));
       // Every vertex satisfies its own half-spaces (on the boundary up to round-off).
-      const Eigen::Vector3d w = region.toWorld(v);
+      const Eigen::Vector3d w = planar.toWorld(v);
       ASSERT_GE((foothold->A * w + foothold->b).minCoeff(), -1e-9);
     }
   }

@@ -85,6 +85,16 @@ TEST(TerrainModel, StairsPipelineGivesRegionsTorsoLayerAndSdf) {
   EXPECT_NEAR(model->sdf.value(Eigen::Vector3d(0.70, 0.98, 0.24)), -std::hypot(0.02, 0.06), 1e-6);
 }
 
+TEST(TerrainModel, SdfBoxIsTheSweptVolumePlusMargin) {
+  const AlignedBox box = boundingBoxWithMargin(
+      {Eigen::Vector3d(1, 2, 0.5), Eigen::Vector3d(-1, 3, 0.2), Eigen::Vector3d(0, 2.5, 0.8)},
+      0.25);
+  EXPECT_TRUE(box.min.isApprox(Eigen::Vector3d(-1.25, 1.75, -0.05)));
+  EXPECT_TRUE(box.max.isApprox(Eigen::Vector3d(1.25, 3.25, 1.05)));
+  EXPECT_THROW(boundingBoxWithMargin({}, 0.25), std::invalid_argument);
+  EXPECT_THROW(boundingBoxWithMargin({Eigen::Vector3d(NAN, 0, 0)}, 0.25), std::invalid_argument);
+}
+
 TEST(TerrainModel, SnapshotIsSharedConstAcrossThreads) {
   const ElevationMap map = test::makeMap(test::squareGrid(1.0), [](double, double) { return 0.1; });
   const TerrainModelPtr model = buildTerrainModel(map, shippedParams());

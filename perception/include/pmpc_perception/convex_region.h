@@ -58,7 +58,8 @@ struct ConvexFootholdRegion {
 void polygonToHalfSpaces(const Polygon2d& polygon, const Eigen::Isometry3d& planeToWorld,
                          Eigen::Matrix<double, Eigen::Dynamic, 3>& A, Eigen::VectorXd& b);
 
-/// Projection (6.13) followed by the convex growth inside the chosen region (its full boundary).
+/// Projection (6.13) followed by the convex growth inside the chosen region's margin-shrunk
+/// boundary (which equals its boundary where the margin did not fit).
 std::optional<ConvexFootholdRegion> computeConvexFootholdRegion(
     const std::vector<PlanarRegion>& regions, const Eigen::Vector3d& reference,
     const ConvexGrowthParams& params = {}, const FootholdPenalty& penalty = {});

@@ -20,6 +20,11 @@ struct AlignedBox {
   Eigen::Vector3d max = Eigen::Vector3d::Zero();
 };
 
+/// Box around `points` grown by `margin` on every side (the MPC's request for the SDF: the
+/// volume its last plan swept plus sdf.box_margin, section 6.3.3). Throws std::invalid_argument
+/// on an empty set, non-finite points or a negative margin.
+AlignedBox boundingBoxWithMargin(const std::vector<Eigen::Vector3d>& points, double margin);
+
 /// One processed map: everything the MPC needs about the terrain. Built once, then only read;
 /// hand it to other threads as TerrainModelPtr (shared, const).
 struct TerrainModel {
