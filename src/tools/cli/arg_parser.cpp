@@ -190,8 +190,9 @@ std::string ArgParser::help() const {
     if (!opt.unit.empty()) {
       out << " [" << opt.unit << "]";
     }
-    if (opt.kind != Kind::Flag) {
-      out << " (default: " << (opt.value.empty() ? "none" : opt.value) << ")";
+    // An empty default means the command documents its own fallback in the help text.
+    if (opt.kind != Kind::Flag && !opt.value.empty()) {
+      out << " (default: " << opt.value << ")";
     }
     out << "\n";
   }
