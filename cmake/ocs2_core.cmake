@@ -28,5 +28,6 @@ if(TARGET test_ocs2_core)
   target_include_directories(test_ocs2_core SYSTEM PRIVATE ${OCS2_UMFPACK_INCLUDE_DIR})
 endif()
 
-list(APPEND PMPC_CLI_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_qp.cpp)
+list(APPEND PMPC_CLI_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_qp.cpp
+                             ${PROJECT_SOURCE_DIR}/src/tools/cmd_solve.cpp)
 list(APPEND PMPC_CLI_LIBRARIES ocs2_core)

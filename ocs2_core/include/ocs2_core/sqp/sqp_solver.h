@@ -1,0 +1,141 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ocs2_core/core/optimal_control_problem.h"
+#include "ocs2_core/core/time_grid.h"
+#include "ocs2_core/dynamics/discretization.h"
+#include "ocs2_core/policy/policy.h"
+#include "ocs2_core/qp/interior_point_solver.h"
+#include "ocs2_core/qp/node_lq_model.h"
+#include "ocs2_core/qp/riccati_solver.h"
+#include "ocs2_core/sqp/filter_line_search.h"
+#include "ocs2_core/sqp/thread_pool.h"
+
+namespace ocs2 {
+
+struct SqpSettings {
+  scalar_t dt = 0.015;                              ///< nominal node spacing [s]
+  IntegratorType integrator = IntegratorType::RK2;  ///< thesis: explicit 2nd-order RK
+  int maxIterations = 1;                            ///< 1 = real-time iteration
+  scalar_t stepTolerance = 1e-8;                    ///< ||dw||_2 below this: converged
+  /// Relative cost change (with theta < theta_min) below this: converged.
+  scalar_t costTolerance = 1e-12;
+  int numThreads = 1;
+  LineSearchSettings lineSearch;
+  InteriorPointSettings interiorPoint;
+};
+
+enum class SqpStatus {
+  Converged,           ///< step below stepTolerance
+  IterationLimit,      ///< maxIterations accepted steps (the normal RTI outcome)
+  LineSearchRejected,  ///< Algorithm 4 found no acceptable step
+  QpFailed,            ///< non-positive Hessian or interior point not converged
+  ProjectionFailed,    ///< equality constraints not of full row rank in u
+  NonFinite,           ///< NaN/Inf in the LQ model
+};
+std::string toString(SqpStatus status);
+
+/// Metrics of one SQP iteration (values at the linearization point unless noted).
+struct SqpIterationMetrics {
+  scalar_t cost = 0.0;
+  scalar_t theta = 0.0;                 ///< (6.36)
+  scalar_t maxDynamicsViolation = 0.0;  ///< max-abs defect incl. initial state
+  scalar_t maxEqualityViolation = 0.0;
+  scalar_t minSoftConstraint = 0.0;  ///< min h over all soft inequalities (>= 0: satisfied)
+  scalar_t stepNorm = 0.0;           ///< ||dw||_2
+  scalar_t alpha = 0.0;              ///< accepted step size
+  StepBranch branch = StepBranch::Rejected;
+  int qpIterations = 0;
+  scalar_t lqMs = 0.0, qpMs = 0.0, lineSearchMs = 0.0;
+};
+
+struct SqpTiming {
+  scalar_t lqMs = 0.0;  ///< discretization + LQ approximation + projection (parallel)
+  scalar_t qpMs = 0.0;  ///< QP solve + back substitution
+  scalar_t lineSearchMs = 0.0;
+  scalar_t totalMs = 0.0;
+};
+
+/// Outcome of a solve. Failure is data: success == false comes with a message, and the
+/// solver's primal solution (hence the last policy) is left at the last accepted iterate.
+struct SqpResult {
+  bool success = false;
+  SqpStatus status = SqpStatus::IterationLimit;
+  std::string message;
+  int iterations = 0;
+  std::vector<SqpIterationMetrics> metrics;
+  SqpTiming timing;
+  scalar_t finalCost = 0.0;
+  scalar_t finalTheta = 0.0;
+};
+
+/// Multiple-shooting SQP (Algorithm 3) on the time grid of (t0, tf, dt, mode schedule):
+/// LQ approximation in parallel over nodes (6.26), (6.30)-(6.32), equality projection (6.34),
+/// Riccati / interior-point QP (6.35), back substitution (6.33), filter line search (Algorithm 4).
+/// Warm start: the previous solution is interpolated onto the new grid ("shift").
+/// Workspace is reused: after the first iteration on a grid size, iterations do not allocate
+/// (unless a problem term does).
+class SqpSolver {
+ public:
+  SqpSolver(std::shared_ptr<const OptimalControlProblem> problem, SqpSettings settings);
+
+  SqpResult solve(scalar_t t0, const vector_t& x0, scalar_t tf, const ModeSchedule& modeSchedule,
+                  const TargetTrajectories& targets);
+
+  /// Policy of the current primal solution with the feedback gains of the last QP.
+  const Policy& policy() const { return policy_; }
+  /// Forget the warm start.
+  void reset();
+  /// Initial guess for the next solve (its x*, u* are interpolated onto the grid). Multiple
+  /// shooting accepts dynamically infeasible guesses, e.g. states interpolated to a goal.
+  void setInitialGuess(const Policy& guess);
+  const SqpSettings& settings() const { return settings_; }
+  const std::vector<GridNode>& grid() const { return grid_; }
+  /// Value function of the last QP at node 0 (in step coordinates dx_0): the quadratic model of
+  /// the optimal cost as a function of the initial state.
+  const matrix_t& valueHessian0() const;
+  const vector_t& valueGradient0() const;
+
+ private:
+  void initializeTrajectories(scalar_t t0, const vector_t& x0, const ModeSchedule& modeSchedule,
+                              const TargetTrajectories& targets);
+  void resizeForGrid();
+  /// LQ model of node k at (x_, u_), also fills the node's merit contributions.
+  void approximateNode(int k, int worker);
+  /// Cost and constraint terms of node k at (xs, us).
+  void evaluateNode(int k, int worker, const std::vector<vector_t>& xs,
+                    const std::vector<vector_t>& us);
+  MeritPoint sumMerit(const vector_t& x0) const;
+  void buildPolicy();
+  scalar_t nodeWeight(int k) const;
+
+  std::shared_ptr<const OptimalControlProblem> problem_;
+  SqpSettings settings_;
+  ThreadPool pool_;
+  const TargetTrajectories* targets_ = nullptr;
+  std::vector<GridNode> grid_;
+  std::vector<vector_t> x_, u_, dx_, du_, xTrial_, uTrial_;
+  std::vector<NodeLqModel> nodes_;
+  std::vector<scalar_t> nodeCost_, nodeDefectSq_, nodeEqualitySq_, nodeDefectMax_, nodeEqualityMax_,
+      nodeMinSoft_;
+  std::vector<char> nodeFinite_, nodeProjectionOk_;
+  struct WorkerScratch {
+    DiscretizationWorkspace discretization;
+    VectorFunctionLinearApproximation linearization;
+    vector_t vector, vector2;
+  };
+  std::vector<WorkerScratch> scratch_;
+  OcpQp qp_;
+  OcpQpSolution qpSolution_;
+  RiccatiSolver riccati_;
+  InteriorPointSolver interiorPoint_;
+  bool useInteriorPoint_ = false;
+  Policy policy_;
+  std::vector<matrix_t> fullGains_;
+  bool hasSolution_ = false;
+};
+
+}  // namespace ocs2

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace ocs2 {
+
+/// Small fork-join pool for loops over shooting nodes. parallelFor(n, body) calls
+/// body(index, worker) for every index in [0, n) exactly once, on the calling thread plus
+/// numThreads - 1 workers; `worker` in [0, numThreads) selects per-thread scratch space.
+/// Determinism: each index must write only its own outputs, so results do not depend on the
+/// thread count or on scheduling (reductions are done by the caller in index order).
+class ThreadPool {
+ public:
+  explicit ThreadPool(int numThreads);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  int numThreads() const { return numThreads_; }
+  void parallelFor(int n, const std::function<void(int index, int worker)>& body);
+
+ private:
+  void workerLoop(int worker);
+  void runIndices(int worker);
+
+  int numThreads_;
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable start_, done_;
+  const std::function<void(int, int)>* body_ = nullptr;
+  int count_ = 0;
+  std::atomic<int> next_{0};
+  int busyWorkers_ = 0;
+  long generation_ = 0;
+  bool stop_ = false;
+};
+
+}  // namespace ocs2

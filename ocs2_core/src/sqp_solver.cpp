@@ -1,0 +1,481 @@
+#include "ocs2_core/sqp/sqp_solver.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ocs2 {
+
+namespace {
+double elapsedMs(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+/// Stacks the rows of all constraints of a list into one linearization (or value).
+template <typename List>
+int countRows(const List& list, const StageInfo& info) {
+  int rows = 0;
+  for (const auto& c : list) {
+    rows += c->numConstraints(info);
+  }
+  return rows;
+}
+
+bool allFinite(const NodeLqModel& node) {
+  return node.dynamics.f.allFinite() && node.dynamics.dfdx.allFinite() &&
+         node.dynamics.dfdu.allFinite() && std::isfinite(node.cost.f) &&
+         node.cost.dfdx.allFinite() && node.cost.dfdu.allFinite() && node.cost.dfdxx.allFinite() &&
+         node.cost.dfdux.allFinite() && node.cost.dfduu.allFinite() &&
+         node.equalities.f.allFinite() && node.equalities.dfdx.allFinite() &&
+         node.equalities.dfdu.allFinite() && node.inequalities.f.allFinite() &&
+         node.inequalities.dfdx.allFinite() && node.inequalities.dfdu.allFinite();
+}
+}  // namespace
+
+std::string toString(SqpStatus status) {
+  switch (status) {
+    case SqpStatus::Converged:
+      return "converged";
+    case SqpStatus::IterationLimit:
+      return "iteration_limit";
+    case SqpStatus::LineSearchRejected:
+      return "line_search_rejected";
+    case SqpStatus::QpFailed:
+      return "qp_failed";
+    case SqpStatus::ProjectionFailed:
+      return "projection_failed";
+    case SqpStatus::NonFinite:
+      return "non_finite";
+  }
+  return "?";
+}
+
+SqpSolver::SqpSolver(std::shared_ptr<const OptimalControlProblem> problem, SqpSettings settings)
+    : problem_(std::move(problem)), settings_(settings), pool_(std::max(1, settings.numThreads)) {
+  if (!problem_) {
+    throw std::invalid_argument("SqpSolver: problem is null");
+  }
+  problem_->validate();
+  if (!(settings_.dt > 0.0) || settings_.maxIterations < 1) {
+    throw std::invalid_argument("SqpSolver: need dt > 0 and maxIterations >= 1");
+  }
+  scratch_.resize(static_cast<std::size_t>(pool_.numThreads()));
+}
+
+void SqpSolver::reset() {
+  hasSolution_ = false;
+  policy_ = Policy();
+}
+
+void SqpSolver::setInitialGuess(const Policy& guess) {
+  if (guess.empty() || guess.states.front().size() != problem_->stateDim() ||
+      guess.inputs.front().size() != problem_->inputDim()) {
+    throw std::invalid_argument("SqpSolver::setInitialGuess: empty guess or wrong dimensions");
+  }
+  policy_ = guess;
+  hasSolution_ = true;
+}
+
+const matrix_t& SqpSolver::valueHessian0() const {
+  return useInteriorPoint_ ? interiorPoint_.riccati().valueHessian(0) : riccati_.valueHessian(0);
+}
+const vector_t& SqpSolver::valueGradient0() const {
+  return useInteriorPoint_ ? interiorPoint_.riccati().valueGradient(0) : riccati_.valueGradient(0);
+}
+
+scalar_t SqpSolver::nodeWeight(int k) const {
+  // (6.36) scales the violation by dt; a jump transition has no duration: nominal dt.
+  return grid_[k].preEvent ? settings_.dt : grid_[k + 1].time - grid_[k].time;
+}
+
+void SqpSolver::initializeTrajectories(scalar_t t0, const vector_t& x0,
+                                       const ModeSchedule& modeSchedule,
+                                       const TargetTrajectories& targets) {
+  const int N = static_cast<int>(grid_.size()) - 1;
+  const int nu = problem_->inputDim();
+  x_.resize(N + 1);
+  u_.resize(N + 1);
+  vector_t xGuess, uGuess;
+  for (int k = 0; k <= N; ++k) {
+    const scalar_t t = grid_[k].time;
+    if (hasSolution_ && !policy_.empty()) {
+      // Warm start: shift the previous solution (held constant beyond its end).
+      policy_.nominal(std::min(t, policy_.finalTime()), xGuess, uGuess);
+    } else {
+      xGuess = x0;
+      uGuess = !targets.empty() && targets.inputs.front().size() == nu ? targets.inputAt(t)
+                                                                       : vector_t::Zero(nu);
+    }
+    x_[k] = xGuess;
+    u_[k] = (k < N && !grid_[k].preEvent) ? uGuess : vector_t(0);
+  }
+  (void)t0;
+  (void)modeSchedule;
+}
+
+void SqpSolver::resizeForGrid() {
+  const int N = static_cast<int>(grid_.size()) - 1;
+  nodes_.resize(N + 1);
+  for (auto* v : {&dx_, &du_, &xTrial_, &uTrial_}) {
+    v->resize(N + 1);
+  }
+  for (auto* v : {&nodeCost_, &nodeDefectSq_, &nodeEqualitySq_, &nodeDefectMax_, &nodeEqualityMax_,
+                  &nodeMinSoft_}) {
+    v->assign(N + 1, 0.0);
+  }
+  nodeFinite_.assign(N + 1, 1);
+  nodeProjectionOk_.assign(N + 1, 1);
+  fullGains_.resize(N + 1);
+  if (qp_.stages.size() != static_cast<std::size_t>(N + 1)) {
+    qp_.stages.resize(N + 1);
+  }
+}
+
+void SqpSolver::approximateNode(int k, int worker) {
+  const OptimalControlProblem& ocp = *problem_;
+  const int N = static_cast<int>(grid_.size()) - 1;
+  const int nx = ocp.stateDim();
+  NodeLqModel& node = nodes_[k];
+  WorkerScratch& ws = scratch_[worker];
+  StageInfo info{grid_[k].time, grid_[k].mode, targets_};
+  nodeMinSoft_[k] = std::numeric_limits<scalar_t>::infinity();
+  if (k == N) {
+    node.cost.setZero(nx, 0);
+    for (const auto& term : ocp.terminalCosts) {
+      term->addQuadraticApproximation(info, x_[k], node.cost);
+    }
+    node.equalities.setZero(0, nx, 0);
+    node.inequalities.setZero(0, nx, 0);
+    nodeCost_[k] = node.cost.f;
+    nodeDefectSq_[k] = nodeEqualitySq_[k] = nodeDefectMax_[k] = nodeEqualityMax_[k] = 0.0;
+    nodeFinite_[k] =
+        std::isfinite(node.cost.f) && node.cost.dfdx.allFinite() && node.cost.dfdxx.allFinite();
+    assembleQpStage(node, true, qp_.stages[k]);
+    return;
+  }
+  if (grid_[k].preEvent) {
+    // Jump map x+ = J(x-): no input, no running cost.
+    ocp.dynamics->jumpMapLinearization(grid_[k].time, grid_[k].mode, grid_[k].postMode, x_[k],
+                                       node.dynamics);
+    node.dynamics.f -= x_[k + 1];
+    node.cost.setZero(nx, 0);
+    node.equalities.setZero(0, nx, 0);
+    node.inequalities.setZero(0, nx, 0);
+  } else {
+    const int nu = ocp.inputDim();
+    const scalar_t h = grid_[k + 1].time - grid_[k].time;
+    discreteFlowLinearization(*ocp.dynamics, settings_.integrator, info, h, x_[k], u_[k],
+                              ws.discretization, node.dynamics);
+    node.dynamics.f -= x_[k + 1];
+    node.cost.setZero(nx, nu);
+    for (const auto& term : ocp.stageCosts) {
+      term->addQuadraticApproximation(info, x_[k], u_[k], node.cost);
+    }
+    for (const auto& term : ocp.softInequalities) {
+      term->addQuadraticApproximation(info, x_[k], u_[k], node.cost);
+      nodeMinSoft_[k] = std::min(nodeMinSoft_[k], term->minimumValue(info, x_[k], u_[k]));
+    }
+    // Running cost integrated as h * L(x_k, u_k) (zero-order hold).
+    node.cost.f *= h;
+    node.cost.dfdx *= h;
+    node.cost.dfdu *= h;
+    node.cost.dfdxx *= h;
+    node.cost.dfdux *= h;
+    node.cost.dfduu *= h;
+    // Stack equalities and hard inequalities.
+    auto stack = [&](const auto& list, VectorFunctionLinearApproximation& out) {
+      out.setZero(countRows(list, info), nx, nu);
+      int row = 0;
+      for (const auto& c : list) {
+        const int m = c->numConstraints(info);
+        if (m == 0)
+          continue;
+        c->linearization(info, x_[k], u_[k], ws.linearization);
+        out.f.segment(row, m) = ws.linearization.f;
+        out.dfdx.middleRows(row, m) = ws.linearization.dfdx;
+        out.dfdu.middleRows(row, m) = ws.linearization.dfdu;
+        row += m;
+      }
+    };
+    stack(ocp.equalityConstraints, node.equalities);
+    stack(ocp.hardInequalities, node.inequalities);
+  }
+  nodeCost_[k] = node.cost.f;
+  nodeDefectSq_[k] = node.dynamics.f.squaredNorm();
+  nodeDefectMax_[k] = node.dynamics.f.size() > 0 ? node.dynamics.f.lpNorm<Eigen::Infinity>() : 0.0;
+  nodeEqualitySq_[k] = node.equalities.f.squaredNorm();
+  nodeEqualityMax_[k] =
+      node.equalities.f.size() > 0 ? node.equalities.f.lpNorm<Eigen::Infinity>() : 0.0;
+  nodeFinite_[k] = allFinite(node) ? 1 : 0;
+  if (!nodeFinite_[k]) {
+    return;
+  }
+  nodeProjectionOk_[k] = 1;
+  if (node.equalities.f.size() > 0) {
+    nodeProjectionOk_[k] =
+        computeEqualityProjection(node.equalities, node.projectionWorkspace, node.projection) ? 1
+                                                                                              : 0;
+    if (!nodeProjectionOk_[k]) {
+      return;
+    }
+  }
+  assembleQpStage(node, false, qp_.stages[k]);
+}
+
+void SqpSolver::evaluateNode(int k, int worker, const std::vector<vector_t>& xs,
+                             const std::vector<vector_t>& us) {
+  const OptimalControlProblem& ocp = *problem_;
+  const int N = static_cast<int>(grid_.size()) - 1;
+  WorkerScratch& ws = scratch_[worker];
+  StageInfo info{grid_[k].time, grid_[k].mode, targets_};
+  nodeMinSoft_[k] = std::numeric_limits<scalar_t>::infinity();
+  nodeDefectSq_[k] = nodeEqualitySq_[k] = nodeDefectMax_[k] = nodeEqualityMax_[k] = 0.0;
+  scalar_t cost = 0.0;
+  if (k == N) {
+    for (const auto& term : ocp.terminalCosts) {
+      cost += term->value(info, xs[k]);
+    }
+    nodeCost_[k] = cost;
+    return;
+  }
+  if (grid_[k].preEvent) {
+    ocp.dynamics->jumpMap(grid_[k].time, grid_[k].mode, grid_[k].postMode, xs[k], ws.vector);
+  } else {
+    const scalar_t h = grid_[k + 1].time - grid_[k].time;
+    discreteFlow(*ocp.dynamics, settings_.integrator, info, h, xs[k], us[k], ws.discretization,
+                 ws.vector);
+    for (const auto& term : ocp.stageCosts) {
+      cost += term->value(info, xs[k], us[k]);
+    }
+    for (const auto& term : ocp.softInequalities) {
+      cost += term->value(info, xs[k], us[k]);
+      nodeMinSoft_[k] = std::min(nodeMinSoft_[k], term->minimumValue(info, xs[k], us[k]));
+    }
+    cost *= h;
+    for (const auto& c : ocp.equalityConstraints) {
+      if (c->numConstraints(info) == 0)
+        continue;
+      c->value(info, xs[k], us[k], ws.vector2);
+      nodeEqualitySq_[k] += ws.vector2.squaredNorm();
+      nodeEqualityMax_[k] = std::max(nodeEqualityMax_[k], ws.vector2.lpNorm<Eigen::Infinity>());
+    }
+  }
+  ws.vector -= xs[k + 1];
+  nodeDefectSq_[k] = ws.vector.squaredNorm();
+  nodeDefectMax_[k] = ws.vector.lpNorm<Eigen::Infinity>();
+  nodeCost_[k] = cost;
+}
+
+MeritPoint SqpSolver::sumMerit(const vector_t& initialDefect) const {
+  // Reductions in node order: identical results for any thread count.
+  const int N = static_cast<int>(grid_.size()) - 1;
+  MeritPoint merit;
+  scalar_t violationSq = settings_.dt * initialDefect.squaredNorm();
+  for (int k = 0; k <= N; ++k) {
+    merit.cost += nodeCost_[k];
+    if (k < N) {
+      violationSq += nodeWeight(k) * (nodeDefectSq_[k] + nodeEqualitySq_[k]);
+    }
+  }
+  // theta = sqrt(sum_k dt_k ||[F_k; G_k]||^2): (6.36) for a grid with varying dt.
+  merit.theta = std::sqrt(violationSq);
+  return merit;
+}
+
+void SqpSolver::buildPolicy() {
+  const int N = static_cast<int>(grid_.size()) - 1;
+  policy_.times.resize(N + 1);
+  policy_.states.resize(N + 1);
+  policy_.inputs.resize(N + 1);
+  policy_.gains.resize(N + 1);
+  int lastRegular = 0;
+  for (int k = 0; k <= N; ++k) {
+    policy_.times[k] = grid_[k].time;
+    policy_.states[k] = x_[k];
+    if (k < N && !grid_[k].preEvent) {
+      lastRegular = k;
+    }
+    // Pre-event and final nodes carry no input: hold the last regular one.
+    policy_.inputs[k] = u_[lastRegular];
+    policy_.gains[k] = fullGains_[lastRegular];
+  }
+}
+
+SqpResult SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
+                           const ModeSchedule& modeSchedule, const TargetTrajectories& targets) {
+  const auto startTotal = std::chrono::steady_clock::now();
+  const OptimalControlProblem& ocp = *problem_;
+  if (x0.size() != ocp.stateDim() || !x0.allFinite()) {
+    throw std::invalid_argument("SqpSolver::solve: x0 must be finite with stateDim entries");
+  }
+  SqpResult result;
+  targets_ = &targets;
+  grid_ = makeTimeGrid(t0, tf, settings_.dt, modeSchedule);
+  const int N = static_cast<int>(grid_.size()) - 1;
+  initializeTrajectories(t0, x0, modeSchedule, targets);
+  resizeForGrid();
+  policy_.modeSchedule = modeSchedule;
+
+  for (int iter = 0; iter < settings_.maxIterations; ++iter) {
+    SqpIterationMetrics metrics;
+    // 1-4: discretization, LQ approximation, projection (parallel over nodes).
+    auto start = std::chrono::steady_clock::now();
+    pool_.parallelFor(N + 1, [&](int k, int worker) { approximateNode(k, worker); });
+    const vector_t initialDefect = x0 - x_[0];
+    const MeritPoint current = sumMerit(initialDefect);
+    metrics.cost = current.cost;
+    metrics.theta = current.theta;
+    metrics.maxDynamicsViolation = initialDefect.lpNorm<Eigen::Infinity>();
+    metrics.minSoftConstraint = std::numeric_limits<scalar_t>::infinity();
+    for (int k = 0; k <= N; ++k) {
+      metrics.maxDynamicsViolation = std::max(metrics.maxDynamicsViolation, nodeDefectMax_[k]);
+      metrics.maxEqualityViolation = std::max(metrics.maxEqualityViolation, nodeEqualityMax_[k]);
+      metrics.minSoftConstraint = std::min(metrics.minSoftConstraint, nodeMinSoft_[k]);
+    }
+    metrics.lqMs = elapsedMs(start);
+    result.timing.lqMs += metrics.lqMs;
+    for (int k = 0; k <= N; ++k) {
+      if (!nodeFinite_[k]) {
+        result.success = false;
+        result.status = SqpStatus::NonFinite;
+        result.message = "NaN/Inf in the LQ model of node " + std::to_string(k) +
+                         " (t = " + std::to_string(grid_[k].time) + ")";
+        result.metrics.push_back(metrics);
+        result.timing.totalMs = elapsedMs(startTotal);
+        return result;
+      }
+      if (!nodeProjectionOk_[k]) {
+        result.success = false;
+        result.status = SqpStatus::ProjectionFailed;
+        result.message =
+            "equality constraints of node " + std::to_string(k) + " are not of full row rank in u";
+        result.metrics.push_back(metrics);
+        result.timing.totalMs = elapsedMs(startTotal);
+        return result;
+      }
+    }
+
+    // 5-6: QP and back substitution.
+    start = std::chrono::steady_clock::now();
+    const OcpQpDims dims = qp_.dims();
+    bool hasRows = false;
+    for (int k = 0; k <= N; ++k) {
+      hasRows = hasRows || dims.nc[k] > 0;
+    }
+    useInteriorPoint_ = hasRows;
+    QpStatus qpStatus;
+    if (qpSolution_.x.size() != static_cast<std::size_t>(N + 1) ||
+        (useInteriorPoint_ ? interiorPoint_.riccati().dims() : riccati_.dims()) != dims) {
+      qpSolution_.resize(dims);
+      if (useInteriorPoint_) {
+        interiorPoint_.resize(dims, settings_.interiorPoint);
+      } else {
+        riccati_.resize(dims);
+      }
+    }
+    qp_.x0 = initialDefect;
+    qpStatus = useInteriorPoint_ ? interiorPoint_.solve(qp_, qpSolution_)
+                                 : riccati_.solve(qp_, qpSolution_);
+    metrics.qpIterations = qpStatus.iterations;
+    if (!qpStatus.success) {
+      result.success = false;
+      result.status = SqpStatus::QpFailed;
+      result.message = qpStatus.message;
+      metrics.qpMs = elapsedMs(start);
+      result.timing.qpMs += metrics.qpMs;
+      result.metrics.push_back(metrics);
+      result.timing.totalMs = elapsedMs(startTotal);
+      return result;
+    }
+    const RiccatiSolver& ric = useInteriorPoint_ ? interiorPoint_.riccati() : riccati_;
+    scalar_t directional = 0.0;
+    scalar_t stepSq = 0.0;
+    for (int k = 0; k <= N; ++k) {
+      dx_[k] = qpSolution_.x[k];
+      if (k < N) {
+        expandProjectedInput(nodes_[k], dx_[k], qpSolution_.u[k], du_[k]);
+        expandProjectedGain(nodes_[k], ric.gain(k), fullGains_[k]);
+        directional += nodes_[k].cost.dfdu.dot(du_[k]);
+        stepSq += du_[k].squaredNorm();
+      } else {
+        du_[k].resize(0);
+      }
+      directional += nodes_[k].cost.dfdx.dot(dx_[k]);
+      stepSq += dx_[k].squaredNorm();
+    }
+    metrics.stepNorm = std::sqrt(stepSq);
+    metrics.qpMs = elapsedMs(start);
+    result.timing.qpMs += metrics.qpMs;
+
+    // 7: filter line search (Algorithm 4).
+    start = std::chrono::steady_clock::now();
+    auto evaluate = [&](scalar_t alpha) {
+      for (int k = 0; k <= N; ++k) {
+        xTrial_[k] = x_[k] + alpha * dx_[k];
+        uTrial_[k] = u_[k] + alpha * du_[k];
+      }
+      pool_.parallelFor(N + 1,
+                        [&](int k, int worker) { evaluateNode(k, worker, xTrial_, uTrial_); });
+      return sumMerit(x0 - xTrial_[0]);
+    };
+    LineSearchResult ls;
+    if (metrics.stepNorm < settings_.stepTolerance) {
+      ls.accepted = true;
+      ls.alpha = 1.0;
+      ls.branch = StepBranch::CostOrConstraint;
+      ls.merit = evaluate(1.0);
+    } else {
+      ls = filterLineSearch(settings_.lineSearch, current, directional, evaluate);
+    }
+    metrics.lineSearchMs = elapsedMs(start);
+    result.timing.lineSearchMs += metrics.lineSearchMs;
+    metrics.alpha = ls.accepted ? ls.alpha : 0.0;
+    metrics.branch = ls.branch;
+    result.metrics.push_back(metrics);
+    result.iterations = iter + 1;
+    if (!ls.accepted && current.theta < settings_.lineSearch.thetaMin &&
+        std::abs(directional) <= settings_.costTolerance * (1.0 + std::abs(current.cost))) {
+      // No feasible descent left: the current iterate is the solution (round-off rejects steps).
+      result.status = SqpStatus::Converged;
+      result.success = true;
+      result.finalCost = current.cost;
+      result.finalTheta = current.theta;
+      result.timing.totalMs = elapsedMs(startTotal);
+      return result;
+    }
+    if (!ls.accepted) {
+      result.success = false;
+      result.status = SqpStatus::LineSearchRejected;
+      result.message = "filter line search rejected every step down to alpha_min";
+      result.finalCost = current.cost;
+      result.finalTheta = current.theta;
+      result.timing.totalMs = elapsedMs(startTotal);
+      return result;
+    }
+    for (int k = 0; k <= N; ++k) {
+      x_[k] += ls.alpha * dx_[k];
+      u_[k] += ls.alpha * du_[k];
+    }
+    result.finalCost = ls.merit.cost;
+    result.finalTheta = ls.merit.theta;
+    hasSolution_ = true;
+    buildPolicy();
+    const bool smallCostChange =
+        std::abs(ls.merit.cost - current.cost) <=
+            settings_.costTolerance * (1.0 + std::abs(current.cost)) &&
+        std::max(ls.merit.theta, current.theta) < settings_.lineSearch.thetaMin;
+    if (metrics.stepNorm < settings_.stepTolerance || smallCostChange) {
+      result.status = SqpStatus::Converged;
+      result.success = true;
+      break;
+    }
+    result.status = SqpStatus::IterationLimit;
+    result.success = true;
+  }
+  result.timing.totalMs = elapsedMs(startTotal);
+  return result;
+}
+
+}  // namespace ocs2

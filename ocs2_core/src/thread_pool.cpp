@@ -1,0 +1,79 @@
+#include "ocs2_core/sqp/thread_pool.h"
+
+#include <stdexcept>
+
+namespace ocs2 {
+
+ThreadPool::ThreadPool(int numThreads) : numThreads_(numThreads) {
+  if (numThreads < 1) {
+    throw std::invalid_argument("ThreadPool: numThreads must be >= 1");
+  }
+  for (int w = 1; w < numThreads; ++w) {
+    threads_.emplace_back([this, w] { workerLoop(w); });
+  }
+}
+
+ThreadPool::~ThreadPool() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  start_.notify_all();
+  for (auto& t : threads_) {
+    t.join();
+  }
+}
+
+void ThreadPool::runIndices(int worker) {
+  for (int i = next_.fetch_add(1); i < count_; i = next_.fetch_add(1)) {
+    (*body_)(i, worker);
+  }
+}
+
+void ThreadPool::workerLoop(int worker) {
+  long seen = 0;
+  while (true) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      start_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      if (stop_) {
+        return;
+      }
+      seen = generation_;
+    }
+    runIndices(worker);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (--busyWorkers_ == 0) {
+        done_.notify_one();
+      }
+    }
+  }
+}
+
+void ThreadPool::parallelFor(int n, const std::function<void(int, int)>& body) {
+  if (n <= 0) {
+    return;
+  }
+  if (threads_.empty() || n == 1) {
+    for (int i = 0; i < n; ++i) {
+      body(i, 0);
+    }
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    body_ = &body;
+    count_ = n;
+    next_.store(0);
+    busyWorkers_ = static_cast<int>(threads_.size());
+    ++generation_;
+  }
+  start_.notify_all();
+  runIndices(0);
+  std::unique_lock<std::mutex> lock(mutex_);
+  done_.wait(lock, [&] { return busyWorkers_ == 0; });
+  body_ = nullptr;
+}
+
+}  // namespace ocs2

@@ -1,0 +1,99 @@
+// `pmpc solve`: runs a solver of ocs2_core on a textbook problem and reports the solution quality.
+
+#include <string>
+
+#include "cli/arg_parser.h"
+#include "cli/command_registry.h"
+#include "cli/timing.h"
+#include "ocs2_core/examples/textbook_problems.h"
+#include "ocs2_core/sqp/sqp_solver.h"
+
+namespace {
+
+int runSolve(const std::vector<std::string>& args) {
+  std::string names;
+  for (const auto& n : ocs2::examples::textbookProblemNames()) {
+    names += (names.empty() ? "" : ", ") + n;
+  }
+  pmpc::cli::ArgParser parser("solve", "Solves a textbook optimal control problem of ocs2_core.");
+  parser.addString("problem", "cart_pole", "problem name: " + names);
+  parser.addString("solver", "sqp", "solver: sqp");
+  parser.addInt("iterations", 100, "", "maximum SQP iterations (1 = one real-time iteration)");
+  parser.addInt("threads", 1, "", "threads of the LQ approximation");
+  parser.addString("integrator", "rk2", "discretization: euler, rk2 or rk4");
+  parser.addDouble("theta-max", 1e-2, "", "filter line search theta_max (Algorithm 4)");
+  parser.addFlag("verbose", "print the metrics of every iteration on stderr");
+  if (!parser.parse(args)) {
+    return 0;
+  }
+  if (parser.getString("solver") != "sqp") {
+    throw pmpc::cli::UsageError("--solver: only 'sqp' is available");
+  }
+  if (parser.getInt("iterations") < 1 || parser.getInt("threads") < 1) {
+    throw pmpc::cli::UsageError("--iterations and --threads must be >= 1");
+  }
+  ocs2::examples::TextbookProblem tp;
+  try {
+    tp = ocs2::examples::makeTextbookProblem(parser.getString("problem"));
+  } catch (const std::invalid_argument& e) {
+    throw pmpc::cli::UsageError(std::string("--problem: ") + e.what());
+  }
+  ocs2::SqpSettings settings;
+  settings.dt = tp.dt;
+  settings.maxIterations = parser.getInt("iterations");
+  settings.numThreads = parser.getInt("threads");
+  settings.lineSearch.thetaMax = parser.getDouble("theta-max");
+  try {
+    settings.integrator = ocs2::integratorFromString(parser.getString("integrator"));
+  } catch (const std::invalid_argument& e) {
+    throw pmpc::cli::UsageError(std::string("--integrator: ") + e.what());
+  }
+  ocs2::SqpSolver solver(tp.problem, settings);
+  if (!tp.initialGuess.empty()) {
+    solver.setInitialGuess(tp.initialGuess);
+  }
+  pmpc::cli::progress("solve", tp.name + ": " + tp.description);
+  pmpc::cli::Stopwatch watch;
+  const ocs2::SqpResult result = solver.solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets);
+  const double wallMs = watch.elapsedMs();
+  double maxDynamics = 0.0, maxEquality = 0.0, minSoft = 0.0;
+  int index = 0;
+  for (const auto& m : result.metrics) {
+    if (parser.getFlag("verbose")) {
+      pmpc::cli::progress(
+          "solve", "iter " + std::to_string(index) + " cost " + std::to_string(m.cost) + " theta " +
+                       std::to_string(m.theta) + " step " + std::to_string(m.stepNorm) + " alpha " +
+                       std::to_string(m.alpha) + " " + ocs2::toString(m.branch));
+    }
+    ++index;
+    maxDynamics = m.maxDynamicsViolation;
+    maxEquality = m.maxEqualityViolation;
+    minSoft = m.minSoftConstraint;
+  }
+  nlohmann::json out;
+  out["problem"] = tp.name;
+  out["solver"] = "sqp";
+  out["status"] = ocs2::toString(result.status);
+  out["success"] = result.success;
+  out["message"] = result.message;
+  out["cost"] = result.finalCost;
+  out["theta"] = result.finalTheta;
+  out["iterations"] = result.iterations;
+  // Violations at the last linearization point (the accepted iterate before the final step).
+  out["max_dynamics_violation"] = maxDynamics;
+  out["max_equality_violation"] = maxEquality;
+  out["min_soft_constraint"] = std::isfinite(minSoft) ? minSoft : 0.0;
+  out["wall_ms"] = wallMs;
+  out["lq_ms"] = result.timing.lqMs;
+  out["qp_ms"] = result.timing.qpMs;
+  out["linesearch_ms"] = result.timing.lineSearchMs;
+  out["final_state"] = std::vector<double>(
+      solver.policy().states.back().data(),
+      solver.policy().states.back().data() + solver.policy().states.back().size());
+  pmpc::cli::printResult(out);
+  return result.success ? 0 : 1;
+}
+
+PMPC_REGISTER_COMMAND("solve", "solve a textbook optimal control problem (SQP)", runSolve);
+
+}  // namespace
