@@ -79,8 +79,16 @@ struct NearbyBoundary {
   }
 
   bool crosses(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
-    return std::any_of(edges.begin(), edges.end(),
-                       [&](const Segment& s) { return segmentsIntersect(a, b, s.a, s.b); });
+    const Eigen::Vector2d lo = a.cwiseMin(b);
+    const Eigen::Vector2d hi = a.cwiseMax(b);
+    return std::any_of(edges.begin(), edges.end(), [&](const Segment& s) {
+      // Bounding-box rejection first: most boundary edges are far from the moved vertex.
+      if (std::max(s.a.x(), s.b.x()) < lo.x() || std::min(s.a.x(), s.b.x()) > hi.x() ||
+          std::max(s.a.y(), s.b.y()) < lo.y() || std::min(s.a.y(), s.b.y()) > hi.y()) {
+        return false;
+      }
+      return segmentsIntersect(a, b, s.a, s.b);
+    });
   }
 
   /// A boundary vertex strictly inside triangle (a, b, c) (counter-clockwise).

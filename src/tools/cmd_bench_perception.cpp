@@ -2,6 +2,7 @@
 // the whole terrain, plus the SDF over a box of the size the MPC asks for.
 
 #include <map>
+#include <random>
 #include <string>
 
 #include "cli/arg_parser.h"
@@ -9,6 +10,7 @@
 #include "cli/timing.h"
 #include "perceptive_mpc/config/config_node.h"
 #include "perceptive_mpc/pmpc_paths.h"
+#include "pmpc_perception/convex_region.h"
 #include "pmpc_perception/png_terrain.h"
 #include "pmpc_perception/terrain_model.h"
 
@@ -101,6 +103,25 @@ int runBenchPerception(const std::vector<std::string>& args) {
                                               " cells");
   const nlohmann::json fullStages =
       timePipeline(full, params, std::nullopt, std::max(1, repeats / 4), &fullRegions);
+
+  // Foothold queries (6.13) + (6.21) on the whole terrain: projection + convex growth each.
+  const TerrainModelPtr model = buildTerrainModel(full, params);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> ux(full.geometry.origin.x(),
+                                            full.geometry.origin.x() + full.geometry.lengthX());
+  std::uniform_real_distribution<double> uy(full.geometry.origin.y(),
+                                            full.geometry.origin.y() + full.geometry.lengthY());
+  std::uniform_real_distribution<double> uz(0.0, 1.0);
+  std::vector<Eigen::Vector3d> references(1000);
+  for (Eigen::Vector3d& p : references) {
+    p = Eigen::Vector3d(ux(rng), uy(rng), uz(rng) * parser.getDouble("height-scale"));
+  }
+  std::size_t next = 0;
+  pmpc::cli::progress("bench perception", "1000 convex foothold region queries");
+  const auto footholds = pmpc::cli::timeRepeated(10, static_cast<int>(references.size()), [&] {
+    computeConvexFootholdRegion(model->regions, references[next++ % references.size()],
+                                params.convexRegion);
+  });
   nlohmann::json result = {{"submap",
                             {{"rows", submap.geometry.rows},
                              {"cols", submap.geometry.cols},
@@ -112,6 +133,7 @@ int runBenchPerception(const std::vector<std::string>& args) {
                              {"cols", full.geometry.cols},
                              {"regions", fullRegions},
                              {"stages", fullStages}}},
+                           {"convex_region_query", pmpc::cli::toJson(footholds)},
                            {"submap_median_ms", submapStages["total"]["median_ms"]},
                            {"full_median_ms", fullStages["total"]["median_ms"]},
                            {"goals_ms", {{"submap_median_ms", 10.0}, {"full_median_ms", 150.0}}}};
