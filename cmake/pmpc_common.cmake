@@ -1,5 +1,10 @@
 # Shared helpers for every target of this package.
 
+# Installed binaries find our shared libraries without sourcing a setup file
+# (install/perceptive_mpc/lib/perceptive_mpc/pmpc runs as is).
+set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/${CATKIN_GLOBAL_LIB_DESTINATION}")
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH TRUE)
+
 # Generated header with the paths the code needs at run time (robot description, config, fixtures).
 set(PMPC_GENERATED_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated_include)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/pmpc_paths.h.in
