@@ -104,7 +104,8 @@ int runModel(const std::vector<std::string>& args) {
 
   nlohmann::json result;
   result["command"] = "model";
-  result["urdf"] = model.sourceFile;
+  result["urdf"] =
+      parser.getString("urdf").empty() ? description.urdfPath : parser.getString("urdf");
   result["total_mass"] = model.totalMass();
   result["body_count"] = model.numBodies();
   result["joint_names"] = model.jointNames;
