@@ -21,6 +21,9 @@ class RelaxedBarrierCost : public StageCost {
   /// min_i h_i (positive: satisfied); +inf without constraints in this mode.
   scalar_t minimumValue(const StageInfo& info, const vector_t& x, const vector_t& u) const;
   const StateInputConstraint& constraint() const { return *constraint_; }
+  const std::shared_ptr<const StateInputConstraint>& constraintPtr() const { return constraint_; }
+  const vector_t& mu() const { return mu_; }
+  const vector_t& delta() const { return delta_; }
 
  private:
   scalar_t muOf(int i) const { return mu_.size() == 1 ? mu_[0] : mu_[i]; }
