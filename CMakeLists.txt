@@ -11,7 +11,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-find_package(catkin REQUIRED)
+# ROS 1 (Debian's packages): the nodes in src/nodes + src/ros and the messages in msg/.
+find_package(catkin REQUIRED COMPONENTS
+  message_generation roscpp rosgraph_msgs std_msgs geometry_msgs sensor_msgs nav_msgs
+  visualization_msgs tf2 tf2_ros rosbag pcl_conversions)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -20,9 +23,17 @@ find_package(nlohmann_json 3 REQUIRED)
 set(PMPC_ROBOT_DATA_DIR "$ENV{HOME}/.cache/perceptive_mpc/example-robot-data-6.0.0"
     CACHE PATH "Folder holding robots/anymal_c_simple_description")
 
+# Messages of the ROS layer (msg/); generate_messages must come before catkin_package().
+add_message_files(DIRECTORY msg FILES
+  FootContact.msg FootContacts.msg Polygon2D.msg PolygonWithHoles.msg PlanarRegion.msg
+  SegmentedTerrain.msg)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES pmpc_config
+  CATKIN_DEPENDS message_runtime roscpp std_msgs geometry_msgs sensor_msgs nav_msgs
+                 visualization_msgs tf2_ros
 )
 
 include(cmake/pmpc_common.cmake)

@@ -23,5 +23,24 @@
   <depend>libopencv-dev</depend>
   <depend>libpcl-dev</depend>
 
+  <!-- ROS 1 layer (src/nodes, src/ros, msg/, launch/, rviz/, test/ros/) -->
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <depend>roscpp</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>rosbag</depend>
+  <depend>pcl_conversions</depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rviz</exec_depend>
+
   <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
 </package>

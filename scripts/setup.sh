@@ -32,6 +32,14 @@ PACKAGES=(
   libopencv-dev libpcl-dev
   # tests
   libgtest-dev googletest
+  # ROS 1 (Debian's packages): roscpp + message headers and definitions, tf2, rosbag, PCL
+  # conversions, launch/master/rostest, robot_state_publisher and rviz for src/nodes + launch/
+  libroscpp-dev ros-message-generation ros-message-runtime libros-rosgraph-msgs-dev
+  libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
+  ros-std-msgs ros-geometry-msgs ros-sensor-msgs ros-nav-msgs ros-visualization-msgs ros-tf2-msgs
+  libtf2-ros-dev librosbag-dev python3-rosbag libpcl-conversions-dev
+  python3-roslaunch python3-rosmaster rosout librostest-dev python3-rostest
+  python3-rostopic python3-rosnode ros-robot-state-publisher rviz
 )
 
 missing=()

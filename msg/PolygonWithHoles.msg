@@ -1,0 +1,3 @@
+# Outer ring plus the holes it encloses, all rings counter-clockwise (pmpc_perception).
+Polygon2D outer
+Polygon2D[] holes
