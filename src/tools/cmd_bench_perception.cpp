@@ -1,7 +1,6 @@
 // `pmpc bench perception`: per-stage timings of the perception pipeline on a 3x3 m submap and on
 // the whole terrain, plus the SDF over a box of the size the MPC asks for.
 
-#include <map>
 #include <random>
 #include <string>
 
@@ -22,25 +21,18 @@ using namespace pmpc::perception;
 nlohmann::json timePipeline(const ElevationMap& map, const PerceptionParams& params,
                             const std::optional<AlignedBox>& box, int repeats,
                             std::size_t* regionCount) {
-  std::map<std::string, std::vector<double>> times;
-  std::vector<std::string> order;
-  for (int run = -1; run < repeats; ++run) {
+  PipelineTimingSeries series;
+  for (int run = -1; run < repeats; ++run) {  // run -1: untimed warm-up
     PipelineTimings timings;
     const TerrainModelPtr model = buildTerrainModel(map, params, box, &timings);
     *regionCount = model->regions.size();
-    if (run < 0) {
-      continue;
-    }
-    for (const auto& [name, ms] : timings.stages()) {
-      if (run == 0) {
-        order.emplace_back(name);
-      }
-      times[name].push_back(ms);
+    if (run >= 0) {
+      series.add(timings);
     }
   }
   nlohmann::json stages;
-  for (const std::string& name : order) {
-    stages[name] = pmpc::cli::toJson(pmpc::cli::summarizeTimings(times[name]));
+  for (const auto& [name, times] : series.stages) {
+    stages[name] = pmpc::cli::toJson(pmpc::cli::summarizeTimings(times));
   }
   return stages;
 }

@@ -2,7 +2,6 @@
 // steppable fraction and per-stage timings; optionally every region as JSON.
 
 #include <fstream>
-#include <map>
 #include <string>
 
 #include "cli/arg_parser.h"
@@ -103,23 +102,17 @@ int runSegment(const std::vector<std::string>& args) {
   pmpc::cli::progress("segment", std::to_string(map.geometry.rows) + " x " +
                                      std::to_string(map.geometry.cols) + " cells, " +
                                      std::to_string(repeats) + " runs");
-  std::map<std::string, std::vector<double>> stageTimes;
-  std::vector<std::string> stageOrder;
+  PipelineTimingSeries series;
   TerrainModelPtr model;
   for (int run = 0; run < repeats; ++run) {
     PipelineTimings timings;
     model = buildTerrainModel(map, params, std::nullopt, &timings);
-    for (const auto& [name, ms] : timings.stages()) {
-      if (run == 0) {
-        stageOrder.emplace_back(name);
-      }
-      stageTimes[name].push_back(ms);
-    }
+    series.add(timings);
   }
   nlohmann::json stages;
-  for (const std::string& name : stageOrder) {
-    if (name != "sdf") {
-      stages[name] = pmpc::cli::toJson(pmpc::cli::summarizeTimings(stageTimes[name]));
+  for (const auto& [name, times] : series.stages) {
+    if (name != "sdf") {  // no SDF box here
+      stages[name] = pmpc::cli::toJson(pmpc::cli::summarizeTimings(times));
     }
   }
   int steppable = 0;

@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -57,6 +58,22 @@ struct PipelineTimings {
             {"torso", torsoMs},
             {"sdf", sdfMs},
             {"total", totalMs}};
+  }
+};
+
+/// Timings of repeated pipeline runs, per stage in pipeline order (for reports).
+struct PipelineTimingSeries {
+  std::vector<std::pair<std::string, std::vector<double>>> stages;
+  void add(const PipelineTimings& timings) {
+    const auto current = timings.stages();
+    if (stages.empty()) {
+      for (const auto& stage : current) {
+        stages.emplace_back(stage.first, std::vector<double>{});
+      }
+    }
+    for (std::size_t i = 0; i < current.size(); ++i) {
+      stages[i].second.push_back(current[i].second);
+    }
   }
 };
 
