@@ -3,6 +3,9 @@
 
 #include <cmath>
 
+#include "perceptive_mpc/pmpc_paths.h"
+#include "pmpc_perception/plane_fit.h"
+#include "pmpc_perception/png_terrain.h"
 #include "pmpc_perception/polygon.h"
 #include "pmpc_perception/ransac_planes.h"
 #include "synthetic_terrains.h"
@@ -199,6 +202,47 @@ TEST(Segmentation, EmptyAndAllNanMapsGiveNoRegions) {
   ElevationMap nanMap(squareGrid(1.0));
   const auto result = segment(nanMap);
   EXPECT_TRUE(result.regions.empty());
+}
+
+TEST(Segmentation, TerrainPngRegionsSatisfyPlanarityAndAreDeterministic) {
+  const ElevationMap map = loadElevationMapFromPng(
+      std::string(pmpc::paths::kSourceDir) + "/test/perception/data/terrain.png", 0.04, 1.0);
+  Layer filtered;
+  const auto result = segment(map, &filtered);
+  ASSERT_GT(result.regions.size(), 50U);
+  int labelled = 0;
+  for (std::size_t index = 0; index < result.regions.size(); ++index) {
+    const PlanarRegion& r = result.regions[index];
+    // (6.3) recomputed from the cells carrying this label, independently of the segmenter's fit.
+    MomentAccumulator moments;
+    for (int i = 0; i < map.geometry.rows; ++i) {
+      for (int j = 0; j < map.geometry.cols; ++j) {
+        if (result.labels(i, j) == static_cast<float>(index)) {
+          const Eigen::Vector2d c = map.geometry.cellCenter(i, j);
+          moments.add(Eigen::Vector3d(c.x(), c.y(), filtered(i, j)));
+          EXPECT_EQ(result.steppability(i, j), 1.0F);
+        }
+      }
+    }
+    const PlaneFit fit = moments.fit();
+    labelled += fit.count;
+    EXPECT_EQ(fit.count, r.cellCount);
+    EXPECT_GE(fit.count, 4);
+    EXPECT_LE(fit.normalStdDev, 0.025 + 1e-9);
+    EXPECT_GE(fit.normal.z(), 0.87 - 1e-9);
+    EXPECT_GT(fit.normal.dot(r.normal), 1.0 - 1e-9);
+    EXPECT_FALSE(r.boundary.empty());
+    // Every outer vertex lies over the map.
+    for (const Eigen::Vector2d& v : r.boundary.outer) {
+      const Eigen::Vector3d w = r.toWorld(v);
+      EXPECT_TRUE(map.geometry.cellAt(w.x(), w.y()).has_value());
+    }
+  }
+  EXPECT_GT(labelled, map.geometry.cellCount() / 2);
+  // Same input, same output (fixed RANSAC seed).
+  const auto again = segment(map);
+  ASSERT_EQ(again.regions.size(), result.regions.size());
+  EXPECT_TRUE(again.labels == result.labels);
 }
 
 TEST(RansacPlanes, FindsTwoPlanesDeterministically) {
