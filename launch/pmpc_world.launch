@@ -1,0 +1,51 @@
+<?xml version="1.0"?>
+<!-- Shared body of the scenario launches (flat, stepping_stones): the ODE world (sim_node), the
+     perception pipeline (perception_node), robot_state_publisher with the ANYmal C URDF, and
+     optionally rviz and rosbag record. Every parameter file is one of config/*.yaml, the files
+     the `pmpc` CLI reads. Simulated time throughout (/use_sim_time). -->
+<launch>
+  <arg name="terrain" default="flat" doc="flat | stepping_stones | stairs | gaps | box | obstacle_course"/>
+  <arg name="seed" default="0" doc="terrain seed (random stone displacements)"/>
+  <arg name="mode" default="realtime" doc="sim_node mode: realtime | lockstep"/>
+  <arg name="stand_fallback" default="true" doc="joint-PD stand while no controller publishes joint_torques"/>
+  <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second (0: as fast as possible)"/>
+  <arg name="duration" default="0" doc="stop the simulation after this many simulated seconds (0: never)"/>
+  <arg name="rviz" default="false" doc="start rviz with rviz/perceptive_mpc.rviz"/>
+  <arg name="record" default="false" doc="rosbag record the run into $(arg bag)"/>
+  <arg name="bag" default="$(env HOME)/.ros/perceptive_mpc_$(arg terrain).bag" doc="bag written when record:=true"/>
+  <arg name="sim_config" default="$(find perceptive_mpc)/config/sim.yaml"/>
+  <arg name="robot_config" default="$(find perceptive_mpc)/config/robot.yaml"/>
+  <arg name="perception_config" default="$(find perceptive_mpc)/config/perception.yaml"/>
+  <!-- The copy of the ANYmal C URDF with file:// mesh URIs that scripts/setup.sh writes. -->
+  <arg name="urdf" default="$(eval optenv('PMPC_CACHE_DIR', env('HOME') + '/.cache/perceptive_mpc') + '/example-robot-data-6.0.0/robots/anymal_c_simple_description/urdf/anymal_file_uris.urdf')"/>
+  <!-- The recorder must see the first cloud and tf: sim_node waits for that many subscribers. -->
+  <arg name="sinks" default="$(eval 2 if str(arg('record')).lower() in ('true', '1') else 1)"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <param name="robot_description" textfile="$(arg urdf)"/>
+
+  <node pkg="perceptive_mpc" type="sim_node" name="sim" output="screen" required="true">
+    <param name="mode" value="$(arg mode)"/>
+    <param name="terrain" value="$(arg terrain)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="stand_fallback" value="$(arg stand_fallback)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="duration" value="$(arg duration)"/>
+    <param name="wait_for_subscribers" value="$(arg sinks)"/>
+    <param name="sim_config" value="$(arg sim_config)"/>
+    <param name="robot_config" value="$(arg robot_config)"/>
+  </node>
+
+  <node pkg="perceptive_mpc" type="perception_node" name="perception" output="screen">
+    <param name="perception_config" value="$(arg perception_config)"/>
+  </node>
+
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find perceptive_mpc)/rviz/perceptive_mpc.rviz"/>
+
+  <!-- Inputs, states, commands and outputs: enough to replay perception (replay.launch). -->
+  <node if="$(arg record)" pkg="rosbag" type="record" name="record" output="screen"
+        args="--lz4 -O $(arg bag) /depth/points /tf /tf_static /joint_states /odom /imu /contacts /joint_torques /terrain"/>
+</launch>

@@ -1,0 +1,187 @@
+// perception_node: depth point clouds + tf2 -> pmpc_perception TerrainModel (thesis section 6.3).
+//
+// Subscribes depth/points (sensor_msgs/PointCloud2 in any sensor frame tf2 can place in
+// ~world_frame at the cloud's stamp; a tf2 MessageFilter holds each cloud until its transform is
+// there). Each cloud is fused into a robot-centred elevation map (config/perception.yaml, the
+// file the CLI reads) that follows ~robot_frame. At ~update_rate [Hz] of the clouds' stamps the
+// whole pipeline runs and publishes
+//   terrain              perceptive_mpc/SegmentedTerrain (layers + planar regions)
+//   terrain/elevation    sensor_msgs/PointCloud2 (x, y, elevation, steppability) for rviz
+//   terrain/regions      visualization_msgs/MarkerArray (region boundaries, holes, shrunk rims)
+//
+// Deterministic by construction (so that a replayed bag reproduces the terrain exactly): an
+// update is triggered by the first cloud of a newer scan stamp, once the fused data spans at
+// least one update period since the last update, and covers every cloud fused before it; it is
+// stamped with the newest fused cloud. Nothing depends on wall time or on when callbacks run.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <message_filters/subscriber.h>
+#include <pcl_conversions/pcl_conversions.h>
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "node_params.h"
+#include "perceptive_mpc/config/config_node.h"
+#include "pmpc_perception/point_cloud_input.h"
+#include "pmpc_perception/terrain_model.h"
+#include "terrain_messages.h"
+
+namespace {
+
+using namespace pmpc;
+using namespace pmpc::ros_layer;
+
+Eigen::Isometry3d toIsometry(const geometry_msgs::Transform& transform) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() =
+      Eigen::Vector3d(transform.translation.x, transform.translation.y, transform.translation.z);
+  pose.linear() = Eigen::Quaterniond(transform.rotation.w, transform.rotation.x,
+                                     transform.rotation.y, transform.rotation.z)
+                      .normalized()
+                      .toRotationMatrix();
+  return pose;
+}
+
+perception::GridGeometry robotCentredGrid(const perception::PerceptionParams& params) {
+  perception::GridGeometry grid;
+  grid.resolution = params.resolution;
+  grid.rows = static_cast<int>(std::lround(params.mapLength / params.resolution));
+  grid.cols = grid.rows;
+  grid.origin = -0.5 * Eigen::Vector2d(grid.lengthX(), grid.lengthY());
+  grid.validate();
+  return grid;
+}
+
+class PerceptionNode {
+ public:
+  PerceptionNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
+      : params_(perception::loadPerceptionParams(
+            stringParam(pnh, "perception_config", config::configPath("perception.yaml")))),
+        map_(robotCentredGrid(params_)),
+        worldFrame_(stringParam(pnh, "world_frame", "odom")),
+        robotFrame_(stringParam(pnh, "robot_frame", "base")),
+        updatePeriod_(1.0 / doubleParam(pnh, "update_rate", 20.0, 0.1, 1000.0)),
+        tfListener_(tfBuffer_) {
+    const int queue = intParam(pnh, "cloud_queue_size", 1000, 1, 100000);
+    terrainPub_ = nh.advertise<perceptive_mpc::SegmentedTerrain>("terrain", 10);
+    elevationPub_ = nh.advertise<sensor_msgs::PointCloud2>("terrain/elevation", 2);
+    regionPub_ = nh.advertise<visualization_msgs::MarkerArray>("terrain/regions", 2);
+    cloudSub_.subscribe(nh, "depth/points", static_cast<std::uint32_t>(queue));
+    filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(
+        cloudSub_, tfBuffer_, worldFrame_, static_cast<std::uint32_t>(queue), nh);
+    filter_->registerCallback(&PerceptionNode::onCloud, this);
+    filter_->registerFailureCallback(
+        [this](const sensor_msgs::PointCloud2::ConstPtr& cloud,
+               tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+          onTransformFailure(cloud, reason);
+        });
+    ROS_INFO("perception_node: %d x %d map at %.3f m, terrain every %.3f s in %s",
+             map_.geometry.rows, map_.geometry.cols, params_.resolution, updatePeriod_,
+             worldFrame_.c_str());
+  }
+
+  ~PerceptionNode() {
+    if (updates_ > 0) {
+      ROS_INFO(
+          "perception_node: %d updates from %u clouds, pipeline %.1f ms mean (%.1f max), %d "
+          "clouds without transform",
+          updates_, cloudCount_, totalMs_ / updates_, maxMs_, droppedClouds_);
+    }
+  }
+
+ private:
+  void onCloud(const sensor_msgs::PointCloud2::ConstPtr& cloud) {
+    const ros::Time cloudStamp = cloud->header.stamp;
+    if (cloudCount_ > 0 && cloudStamp > lastFused_ &&
+        (lastUpdate_.isZero() || (lastFused_ - lastUpdate_).toSec() >= updatePeriod_ - 1e-6)) {
+      publishTerrain();
+    }
+    geometry_msgs::TransformStamped sensorInWorld;
+    geometry_msgs::TransformStamped robotInWorld;
+    try {
+      sensorInWorld = tfBuffer_.lookupTransform(worldFrame_, cloud->header.frame_id, cloudStamp);
+      robotInWorld = tfBuffer_.lookupTransform(worldFrame_, robotFrame_, cloudStamp);
+    } catch (const tf2::TransformException& error) {
+      ++droppedClouds_;
+      ROS_WARN_THROTTLE(1.0, "perception_node: %s", error.what());
+      return;
+    }
+    pcl::PointCloud<pcl::PointXYZ> points;
+    pcl::fromROSMsg(*cloud, points);
+    const Eigen::Isometry3d robotPose = toIsometry(robotInWorld.transform);
+    map_.moveTo(robotPose.translation().head<2>());
+    perception::fusePointCloud(map_, points, toIsometry(sensorInWorld.transform), params_.fusion);
+    lastFused_ = cloudStamp;
+    ++cloudCount_;
+  }
+
+  void onTransformFailure(const sensor_msgs::PointCloud2::ConstPtr& cloud,
+                          tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+    ++droppedClouds_;
+    ROS_WARN_THROTTLE(1.0,
+                      "perception_node: dropped cloud in frame '%s' at %.4f s (tf2 filter "
+                      "reason %d)",
+                      cloud->header.frame_id.c_str(), cloud->header.stamp.toSec(),
+                      static_cast<int>(reason));
+  }
+
+  void publishTerrain() {
+    perception::PipelineTimings timings;
+    const perception::TerrainModelPtr model =
+        perception::buildTerrainModel(map_, params_, std::nullopt, &timings);
+    lastUpdate_ = lastFused_;
+    ++updates_;
+    totalMs_ += timings.totalMs;
+    maxMs_ = std::max(maxMs_, timings.totalMs);
+    terrainPub_.publish(toTerrainMessage(*model, worldFrame_, lastFused_, cloudCount_));
+    if (elevationPub_.getNumSubscribers() > 0) {
+      elevationPub_.publish(elevationCloud(*model, worldFrame_, lastFused_));
+    }
+    if (regionPub_.getNumSubscribers() > 0) {
+      regionPub_.publish(regionMarkers(*model, worldFrame_, lastFused_));
+    }
+    ROS_DEBUG("perception_node: %zu regions, pipeline %.1f ms", model->regions.size(),
+              timings.totalMs);
+  }
+
+  perception::PerceptionParams params_;
+  perception::ElevationMap map_;
+  std::string worldFrame_;
+  std::string robotFrame_;
+  double updatePeriod_;
+
+  tf2_ros::Buffer tfBuffer_;
+  tf2_ros::TransformListener tfListener_;
+  message_filters::Subscriber<sensor_msgs::PointCloud2> cloudSub_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> filter_;
+  ros::Publisher terrainPub_, elevationPub_, regionPub_;
+
+  ros::Time lastFused_;
+  ros::Time lastUpdate_;
+  std::uint32_t cloudCount_ = 0;
+  int updates_ = 0;
+  int droppedClouds_ = 0;
+  double totalMs_ = 0.0;
+  double maxMs_ = 0.0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "perception_node");
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  try {
+    PerceptionNode node(nh, pnh);
+    ros::spin();
+  } catch (const std::exception& error) {
+    ROS_FATAL("perception_node: %s", error.what());
+    return 1;
+  }
+  return 0;
+}
