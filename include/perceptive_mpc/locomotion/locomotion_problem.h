@@ -1,0 +1,79 @@
+#pragma once
+
+#include <memory>
+
+#include "ocs2_core/core/optimal_control_problem.h"
+#include "ocs2_core/mpc/mpc.h"
+#include "perceptive_mpc/locomotion/gait.h"
+#include "perceptive_mpc/locomotion/locomotion_costs.h"
+#include "perceptive_mpc/locomotion/locomotion_reference.h"
+#include "perceptive_mpc/locomotion/switched_model_dynamics.h"
+
+namespace pmpc::locomotion {
+
+struct LocomotionSettings {
+  TorsoModelType torsoModel = TorsoModelType::ConfigurationDependent;
+  TrackingWeights weights;
+  ReferenceSettings references;
+  double frictionCoefficient = 0.7;
+  double frictionMu = 0.1, frictionDelta = 5.0;  ///< relaxed barrier (DESIGN.md)
+  double footholdMu = 0.1, footholdDelta = 0.005;
+  double jointMu = 0.1, jointDelta = 0.01;
+  double swingKp = 3.0;
+  bool terminalLqr = true;
+  double horizon = 1.0;
+  double dt = 0.015;
+  int threads = 2;
+};
+
+/// The whole MPC problem of ch. 6.4: the unshaped problem (24/24) and its loopshaped version
+/// (48/24) with tracking (6.16), loopshaping input cost (6.17, R from the tracking Hessian at the
+/// nominal stance), relaxed barriers (6.19)-(6.22), equalities (6.25 ff.), terminal LQR (6.24).
+struct LocomotionProblem {
+  std::shared_ptr<const LocomotionModel> robot;
+  std::shared_ptr<ReferenceHolder> references;
+  std::shared_ptr<SwitchedModelDynamics> dynamics;
+  std::shared_ptr<ocs2::OptimalControlProblem> original;
+  std::shared_ptr<ocs2::OptimalControlProblem> shaped;
+  ocs2::FilterRealization filter;
+  Eigen::MatrixXd Rnu;
+  Eigen::MatrixXd terminalWeight;  ///< S_LQR (48 x 48)
+};
+
+LocomotionProblem makeLocomotionProblem(std::shared_ptr<const LocomotionModel> robot,
+                                        const LocomotionSettings& settings);
+
+/// Nominal standing state (48): base at the nominal height, nominal joints, filter states
+/// holding lambda_z = m g / 4 per foot.
+Eigen::VectorXd nominalStandingState(const LocomotionProblem& problem);
+
+/// Original input u = [lambda; q_j_dot] of an augmented (X, nu) pair.
+Eigen::VectorXd systemInput(const LocomotionProblem& problem, const Eigen::VectorXd& X,
+                            const Eigen::VectorXd& nu);
+
+/// Reference generation + gait schedule + ocs2::Mpc: one call per MPC update.
+class LocomotionMpc {
+ public:
+  LocomotionMpc(std::shared_ptr<const LocomotionModel> robot, LocomotionSettings settings,
+                double startTime, Gait gait);
+  ocs2::MpcUpdate update(double t, const Eigen::VectorXd& X, const TwistCommand& command);
+  GaitSchedule& gaitSchedule() { return gaits_; }
+  TerrainInterface& terrain() { return terrain_; }
+  const ocs2::Policy& policy() const { return mpc_->policy(); }
+  const LocomotionProblem& problem() const { return problem_; }
+  const LocomotionTargets& lastTargets() const { return lastTargets_; }
+  const ocs2::ModeSchedule& lastModeSchedule() const { return lastModes_; }
+  ocs2::Mpc& mpc() { return *mpc_; }
+
+ private:
+  LocomotionSettings settings_;
+  LocomotionProblem problem_;
+  GaitSchedule gaits_;
+  TerrainInterface terrain_;
+  ReferenceGenerator generator_;
+  std::unique_ptr<ocs2::Mpc> mpc_;
+  LocomotionTargets lastTargets_;
+  ocs2::ModeSchedule lastModes_;
+};
+
+}  // namespace pmpc::locomotion

@@ -1,0 +1,187 @@
+#include "perceptive_mpc/locomotion/locomotion_problem.h"
+
+#include <Eigen/Eigenvalues>
+
+#include "ocs2_core/constraint/equality_projection.h"
+#include "ocs2_core/constraint/soft_inequality.h"
+#include "ocs2_core/cost/lqr_terminal_weight.h"
+#include "ocs2_core/cost/quadratic_cost.h"
+#include "perceptive_mpc/locomotion/locomotion_constraints.h"
+
+namespace pmpc::locomotion {
+
+using S = SwitchedModelState;
+
+namespace {
+Eigen::VectorXd nominalOriginalState(const LocomotionModel& robot) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(S::kStateDim);
+  x[S::kPosition + 2] = robot.description.nominalBaseHeight;
+  x.segment<12>(S::kJoints) = robot.description.nominalJointAngles;
+  return x;
+}
+/// (6.24) in the loopshaped variables: 1/2 (X - X_ref)' S (X - X_ref) with X_ref = [x_ref(T);
+/// filter states that reproduce u_ref(T) at zero auxiliary input]. The targets are the
+/// original-size ones (24/24), as everywhere in the loopshaped problem.
+class ShapedTerminalCost : public ocs2::TerminalCost {
+ public:
+  ShapedTerminalCost(Eigen::MatrixXd S, Eigen::VectorXd C) : S_(std::move(S)), C_(std::move(C)) {}
+  double value(const ocs2::StageInfo& info, const ocs2::vector_t& x) const override {
+    const Eigen::VectorXd dx = x - reference(info);
+    return 0.5 * dx.dot(S_ * dx);
+  }
+  void addQuadraticApproximation(const ocs2::StageInfo& info, const ocs2::vector_t& x,
+                                 ocs2::ScalarFunctionQuadraticApproximation& acc) const override {
+    const Eigen::VectorXd dx = x - reference(info);
+    const Eigen::VectorXd g = S_ * dx;
+    acc.f += 0.5 * dx.dot(g);
+    acc.dfdx += g;
+    acc.dfdxx += S_;
+  }
+
+ private:
+  Eigen::VectorXd reference(const ocs2::StageInfo& info) const {
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(48);
+    if (info.targets && !info.targets->empty()) {
+      r.head<24>() = info.targets->stateAt(info.time);
+      r.tail<24>() = info.targets->inputAt(info.time).cwiseQuotient(C_);
+    }
+    return r;
+  }
+  Eigen::MatrixXd S_;
+  Eigen::VectorXd C_;
+};
+
+Eigen::VectorXd nominalOriginalInput(const LocomotionModel& robot) {
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(S::kInputDim);
+  for (int l = 0; l < kNumLegs; ++l)
+    u[3 * l + 2] = robot.totalMass * 9.81 / 4.0;
+  return u;
+}
+}  // namespace
+
+LocomotionProblem makeLocomotionProblem(std::shared_ptr<const LocomotionModel> robot,
+                                        const LocomotionSettings& settings) {
+  LocomotionProblem p;
+  p.robot = robot;
+  p.references = std::make_shared<ReferenceHolder>();
+  p.dynamics = std::make_shared<SwitchedModelDynamics>(robot->torso, settings.torsoModel);
+  p.original = std::make_shared<ocs2::OptimalControlProblem>();
+  p.original->dynamics = p.dynamics;
+  auto residual = std::make_shared<TrackingResidual>(robot, p.references);
+  const Eigen::MatrixXd W = settings.weights.diagonal().asDiagonal();
+  p.original->stageCosts.push_back(std::make_shared<ocs2::LeastSquaresCost>(residual, W));
+  p.original->equalityConstraints.push_back(
+      std::make_shared<ContactEqualityConstraint>(robot, p.references, settings.swingKp));
+  p.original->softInequalities.push_back(std::make_shared<ocs2::RelaxedBarrierCost>(
+      std::make_shared<FrictionConeConstraint>(p.references, settings.frictionCoefficient),
+      Eigen::VectorXd::Constant(1, settings.frictionMu),
+      Eigen::VectorXd::Constant(1, settings.frictionDelta)));
+  p.original->softInequalities.push_back(std::make_shared<ocs2::RelaxedBarrierCost>(
+      std::make_shared<FootholdConstraint>(robot, p.references),
+      Eigen::VectorXd::Constant(1, settings.footholdMu),
+      Eigen::VectorXd::Constant(1, settings.footholdDelta)));
+  p.original->softInequalities.push_back(std::make_shared<ocs2::RelaxedBarrierCost>(
+      std::make_shared<JointLimitConstraint>(robot), Eigen::VectorXd::Constant(1, settings.jointMu),
+      Eigen::VectorXd::Constant(1, settings.jointDelta)));
+
+  // (6.17): R from the tracking Hessian w.r.t. lambda and q_j_dot at the nominal stance.
+  const Eigen::VectorXd x0 = nominalOriginalState(*robot), u0 = nominalOriginalInput(*robot);
+  ocs2::StageInfo info;
+  info.mode = kStanceMode;
+  ocs2::VectorFunctionLinearApproximation lin;
+  residual->residualLinearization(info, x0, u0, lin);
+  const Eigen::MatrixXd Huu = lin.dfdu.transpose() * W * lin.dfdu;
+  p.Rnu = Eigen::MatrixXd::Zero(24, 24);
+  p.Rnu.topLeftCorner<12, 12>() = Huu.topLeftCorner<12, 12>();
+  p.Rnu.bottomRightCorner<12, 12>() = Huu.bottomRightCorner<12, 12>();
+
+  const auto filters = locomotionShapingFilters();
+  p.filter = ocs2::realizeInverseShaping(filters);
+  // Placeholder terminal cost (extended by the loopshaping), replaced by S_LQR below.
+  p.original->terminalCosts.push_back(
+      std::make_shared<ocs2::QuadraticTerminalCost>(Eigen::MatrixXd::Zero(24, 24)));
+  p.shaped =
+      ocs2::makeLoopshapingProblem(p.original, filters, ocs2::LoopshapingPattern::Inverse, p.Rnu);
+
+  // (6.24): S_LQR of the loopshaped model at the nominal stance, equalities projected.
+  Eigen::VectorXd X0(48), V0 = Eigen::VectorXd::Zero(24);
+  X0 << x0, u0.cwiseQuotient(p.filter.C);
+  p.terminalWeight = Eigen::MatrixXd::Zero(48, 48);
+  if (settings.terminalLqr) {
+    // No foot references: stance rows only, foot tracking errors zero at the nominal stance.
+    ocs2::TargetTrajectories targets = ocs2::TargetTrajectories::constant(x0, u0);
+    info.targets = &targets;
+    ocs2::VectorFunctionLinearApproximation dyn, eq;
+    p.shaped->dynamics->flowMapLinearization(info, X0, V0, dyn);
+    p.shaped->equalityConstraints.front()->linearization(info, X0, V0, eq);
+    // Stance: foot positions as references.
+    ocs2::ScalarFunctionQuadraticApproximation cost;
+    cost.setZero(48, 24);
+    for (const auto& c : p.shaped->stageCosts)
+      c->addQuadraticApproximation(info, X0, V0, cost);
+    ocs2::EqualityProjectionWorkspace ws;
+    ocs2::EqualityProjection proj;
+    if (ocs2::computeEqualityProjection(eq, ws, proj)) {
+      ocs2::ScalarFunctionQuadraticApproximation projected;
+      ocs2::VectorFunctionLinearApproximation projectedDyn;
+      ocs2::projectQuadraticCost(cost, proj, projected);
+      ocs2::projectLinearDynamics(dyn, proj, projectedDyn);
+      try {
+        const auto lqr = ocs2::lqrCostToGo(projectedDyn.dfdx, projectedDyn.dfdu, projected.dfdxx,
+                                           projected.dfduu, projected.dfdux, settings.dt);
+        p.terminalWeight = 0.5 * (lqr.S + lqr.S.transpose());
+        // Guard: the doubling can return an indefinite S when the projected model has
+        // uncontrollable modes; keep only a p.s.d. result (see the issue 7 notes).
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(p.terminalWeight);
+        if (!(es.eigenvalues().minCoeff() >= -1e-6 * es.eigenvalues().cwiseAbs().maxCoeff()) ||
+            !(lqr.residual < 1e-3 * (1.0 + es.eigenvalues().cwiseAbs().maxCoeff()))) {
+          p.terminalWeight = projected.dfdxx;
+        }
+      } catch (const std::exception&) {
+        p.terminalWeight = projected.dfdxx;  // not stabilizable: fall back to the stage weight
+      }
+    }
+  }
+  p.shaped->terminalCosts.clear();
+  p.shaped->terminalCosts.push_back(
+      std::make_shared<ShapedTerminalCost>(p.terminalWeight, p.filter.C));
+  return p;
+}
+
+Eigen::VectorXd nominalStandingState(const LocomotionProblem& p) {
+  Eigen::VectorXd X(48);
+  X << nominalOriginalState(*p.robot), nominalOriginalInput(*p.robot).cwiseQuotient(p.filter.C);
+  return X;
+}
+
+Eigen::VectorXd systemInput(const LocomotionProblem& p, const Eigen::VectorXd& X,
+                            const Eigen::VectorXd& nu) {
+  return ocs2::loopshapingSystemInput(p.filter, ocs2::LoopshapingPattern::Inverse, 24, X, nu);
+}
+
+LocomotionMpc::LocomotionMpc(std::shared_ptr<const LocomotionModel> robot,
+                             LocomotionSettings settings, double startTime, Gait gait)
+    : settings_(settings),
+      problem_(makeLocomotionProblem(robot, settings)),
+      gaits_(startTime, std::move(gait)),
+      generator_(robot, settings.references) {
+  ocs2::SqpSettings sqp;
+  sqp.dt = settings.dt;
+  sqp.numThreads = settings.threads;
+  ocs2::MpcSettings mpcSettings;
+  mpcSettings.horizon = settings.horizon;
+  mpc_ = std::make_unique<ocs2::Mpc>(problem_.shaped, sqp, mpcSettings);
+}
+
+ocs2::MpcUpdate LocomotionMpc::update(double t, const Eigen::VectorXd& X,
+                                      const TwistCommand& command) {
+  const double tf = t + settings_.horizon;
+  gaits_.prune(t - 2.0);
+  const ocs2::ModeSchedule longModes = gaits_.modeSchedule(t, tf + 1.0);
+  lastTargets_ = generator_.update(t, tf, X, command, longModes, terrain_);
+  problem_.references->feet = lastTargets_.feet;
+  lastModes_ = gaits_.modeSchedule(t, tf);
+  return mpc_->update(t, X, lastTargets_.targets, lastModes_);
+}
+
+}  // namespace pmpc::locomotion

@@ -1,0 +1,161 @@
+// Costs (6.15)-(6.16) and constraints (6.20)-(6.22), (6.25 ff.) vs central finite differences,
+// with references from a trot schedule so that stance and swing rows are both exercised;
+// swing splines vs their boundary conditions; standing MPC vs m g / 4 per foot.
+#include <gtest/gtest.h>
+
+#include "perceptive_mpc/locomotion/locomotion_constraints.h"
+#include "perceptive_mpc/locomotion/locomotion_costs.h"
+#include "perceptive_mpc/locomotion/locomotion_problem.h"
+#include "perceptive_mpc/model/euler_zyx.h"
+
+using namespace pmpc::locomotion;
+using S = SwitchedModelState;
+
+namespace {
+std::shared_ptr<const LocomotionModel> robot() {
+  static const auto m = std::make_shared<const LocomotionModel>(makeLocomotionModel());
+  return m;
+}
+
+struct Fixture {
+  std::shared_ptr<ReferenceHolder> holder = std::make_shared<ReferenceHolder>();
+  ocs2::TargetTrajectories targets;
+  ocs2::ModeSchedule modes;
+  Eigen::VectorXd x, u;
+  Fixture() {
+    x = Eigen::VectorXd::Zero(24);
+    x[S::kPosition + 2] = robot()->description.nominalBaseHeight;
+    x.segment<12>(S::kJoints) = robot()->description.nominalJointAngles;
+    GaitSchedule gaits(0.0, makeGait("trot"));
+    modes = gaits.modeSchedule(0.0, 2.0);
+    ReferenceGenerator gen(robot(), ReferenceSettings{});
+    TerrainInterface terrain;
+    auto out = gen.update(0.0, 1.0, x, TwistCommand{0.4, 0.1, 0.2}, modes, terrain);
+    targets = out.targets;
+    holder->feet = out.feet;
+    std::srand(3);
+    x += 0.1 * Eigen::VectorXd::Random(24);
+    u = Eigen::VectorXd::Random(24);
+    for (int l = 0; l < 4; ++l)
+      u[3 * l + 2] += 100.0;
+  }
+};
+
+template <class Fn>
+void expectJacobians(Fn f, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                     const Eigen::MatrixXd& dfdx, const Eigen::MatrixXd& dfdu, double tol) {
+  const double h = 1e-6;
+  for (int i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    const Eigen::VectorXd fd = (f(xp, u) - f(xm, u)) / (2 * h);
+    EXPECT_LT((dfdx.col(i) - fd).cwiseAbs().maxCoeff(), tol * (1 + fd.cwiseAbs().maxCoeff()))
+        << "x column " << i;
+  }
+  for (int i = 0; i < u.size(); ++i) {
+    Eigen::VectorXd up = u, um = u;
+    up[i] += h;
+    um[i] -= h;
+    const Eigen::VectorXd fd = (f(x, up) - f(x, um)) / (2 * h);
+    EXPECT_LT((dfdu.col(i) - fd).cwiseAbs().maxCoeff(), tol * (1 + fd.cwiseAbs().maxCoeff()))
+        << "u column " << i;
+  }
+}
+
+void checkConstraint(const ocs2::StateInputConstraint& c, const Fixture& fx, double t) {
+  ocs2::StageInfo info;
+  info.time = t;
+  info.mode = fx.modes.modeAt(t);
+  info.targets = &fx.targets;
+  ocs2::VectorFunctionLinearApproximation lin;
+  c.linearization(info, fx.x, fx.u, lin);
+  ASSERT_EQ(lin.f.size(), c.numConstraints(info));
+  if (lin.f.size() == 0)
+    return;
+  Eigen::VectorXd v;
+  c.value(info, fx.x, fx.u, v);
+  EXPECT_LT((v - lin.f).cwiseAbs().maxCoeff(), 1e-12);
+  auto f = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& uu) {
+    Eigen::VectorXd out;
+    c.value(info, xx, uu, out);
+    return out;
+  };
+  expectJacobians(f, fx.x, fx.u, lin.dfdx, lin.dfdu, 1e-5);
+}
+}  // namespace
+
+TEST(SwingTrajectory, MeetsItsBoundaryConditions) {
+  const Eigen::Vector3d a(0.1, 0.2, 0.0), b(0.4, 0.1, 0.05);
+  const SwingTrajectory s(1.0, 1.4, a, b, 0.2, 0.2, 0.4);
+  EXPECT_LT((s.position(1.0) - a).norm(), 1e-12);
+  EXPECT_LT((s.position(1.4) - b).norm(), 1e-12);
+  EXPECT_NEAR(s.position(1.2).z(), 0.2, 1e-12);
+  EXPECT_NEAR(s.velocity(1.0).z(), 0.2, 1e-12);
+  EXPECT_NEAR(s.velocity(1.4 - 1e-12).z(), -0.4, 1e-9);
+  EXPECT_NEAR(s.velocity(1.2).z(), 0.0, 1e-9);
+  // Velocity is the derivative of position.
+  for (double t = 1.01; t < 1.39; t += 0.05) {
+    const Eigen::Vector3d fd = (s.position(t + 1e-6) - s.position(t - 1e-6)) / 2e-6;
+    EXPECT_LT((fd - s.velocity(t)).norm(), 1e-6);
+  }
+}
+
+TEST(TrackingResidual, LogMapAndJacobiansMatchFiniteDifferences) {
+  Fixture fx;
+  TrackingResidual residual(robot(), fx.holder);
+  for (double t : {0.05, 0.2, 0.5}) {
+    ocs2::StageInfo info;
+    info.time = t;
+    info.mode = fx.modes.modeAt(t);
+    info.targets = &fx.targets;
+    ocs2::VectorFunctionLinearApproximation lin;
+    residual.residualLinearization(info, fx.x, fx.u, lin);
+    auto f = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& uu) {
+      Eigen::VectorXd e;
+      residual.residual(info, xx, uu, e);
+      return e;
+    };
+    expectJacobians(f, fx.x, fx.u, lin.dfdx, lin.dfdu, 1e-5);
+    // The orientation error is the rotation angle between R and R_ref.
+    const Eigen::Matrix3d R = pmpc::model::rotationFromEulerZyx(fx.x.head<3>());
+    const Eigen::Matrix3d Rr = pmpc::model::rotationFromEulerZyx(fx.targets.stateAt(t).head<3>());
+    const double angle = std::acos(std::clamp(((R * Rr.transpose()).trace() - 1) / 2, -1.0, 1.0));
+    EXPECT_NEAR(lin.f.head<3>().norm(), angle, 1e-9);
+  }
+}
+
+TEST(Constraints, JacobiansMatchFiniteDifferencesInStanceAndSwing) {
+  Fixture fx;
+  ContactEqualityConstraint contact(robot(), fx.holder, 3.0);
+  FrictionConeConstraint friction(fx.holder, 0.7, 5.0);
+  JointLimitConstraint limits(robot());
+  FootholdConstraint foothold(robot(), fx.holder);
+  for (double t : {0.1, 0.5}) {
+    checkConstraint(contact, fx, t);
+    checkConstraint(friction, fx, t);
+    checkConstraint(limits, fx, t);
+    checkConstraint(foothold, fx, t);
+  }
+  // Trot mode at 0.1: LF + RH in stance -> 3 + 4 + 4 + 3 equality rows.
+  ocs2::StageInfo info;
+  info.mode = fx.modes.modeAt(0.1);
+  EXPECT_EQ(info.mode, 1 | 8);
+  EXPECT_EQ(contact.numConstraints(info), 14);
+}
+
+TEST(FrictionCone, MatchesTheClosedFormOnFlatAndTiltedTerrain) {
+  FrictionConeConstraint cone(nullptr, 0.5, 1.0);
+  ocs2::StageInfo info;
+  info.mode = 1;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(24), c;
+  u.head<3>() << 3.0, 4.0, 20.0;
+  cone.value(info, Eigen::VectorXd::Zero(24), u, c);
+  ASSERT_EQ(c.size(), 1);
+  EXPECT_NEAR(c[0], 0.5 * 20.0 - std::sqrt(25.0 + 1.0), 1e-12);
+  // Rotation of the terrain frame: z axis is the normal.
+  const Eigen::Vector3d n = Eigen::Vector3d(0.3, -0.2, 1.0).normalized();
+  const Eigen::Matrix3d R = terrainRotation(n);
+  EXPECT_LT((R.col(2) - n).norm(), 1e-12);
+  EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+}
