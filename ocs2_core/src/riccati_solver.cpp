@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kernels/dense_kernels.h"
+
 namespace ocs2 {
 
 namespace {
@@ -25,6 +27,9 @@ void RiccatiSolver::resize(const OcpQpDims& dims) {
   P_.resize(N + 1);
   L_.resize(N + 1);
   sqrtValid_.assign(N + 1, 0);
+  pExplicit_.assign(N + 1, 0);
+  factorInH_.assign(N + 1, 0);
+  kValid_.assign(N + 1, 0);
   K_.resize(N + 1);
   kff_.resize(N + 1);
   p_.resize(N + 1);
@@ -42,7 +47,8 @@ void RiccatiSolver::resize(const OcpQpDims& dims) {
     maxNx = std::max(maxNx, nx);
     maxNxu = std::max(maxNxu, nu + nx);
   }
-  LtBA_.setZero(maxNx, maxNxu);
+  BAt_.setZero(maxNxu, maxNx);
+  N_.setZero(maxNxu, maxNx);
   PBA_.setZero(maxNx, maxNxu);
   HupdateTmp_.setZero(maxNxu, maxNxu);
   t_.setZero(maxNx);
@@ -60,13 +66,70 @@ QpStatus RiccatiSolver::solve(const OcpQp& qp, OcpQpSolution& solution) {
   return status;
 }
 
+void RiccatiSolver::fillStageCost(const OcpQpStage& stage, int k) {
+  // Lower triangle of the stage cost Hessian in the order [u; x].
+  matrix_t& H = H_[k];
+  const int nx = dims_.nx[k];
+  const int nu = dims_.nu[k];
+  // Full block copies (contiguous, vectorized); the upper triangle is never read.
+  H.topLeftCorner(nu, nu) = stage.R;
+  H.bottomLeftCorner(nx, nu) = stage.S.transpose();
+  H.bottomRightCorner(nx, nx) = stage.Q;
+}
+
+Eigen::Ref<const matrix_t> RiccatiSolver::lowerFactor(int k) const {
+  if (factorInH_[k]) {
+    const int nx = dims_.nx[k];
+    return H_[k].bottomRightCorner(nx, nx);
+  }
+  return L_[k];
+}
+
+bool RiccatiSolver::factorizeStageClassical(const OcpQp& qp, int k) {
+  const OcpQpStage& stage = qp.stages[k];
+  const int nx = dims_.nx[k];
+  const int nu = dims_.nu[k];
+  const int nxNext = dims_.nx[k + 1];
+  const int nxu = nu + nx;
+  matrix_t& H = H_[k];
+  fillStageCost(stage, k);
+  // H += [B A]' P [B A] with the explicit P_{k+1}.
+  const matrix_t& Pnext = valueHessian(k + 1);
+  auto PBA = PBA_.topLeftCorner(nxNext, nxu);
+  PBA.leftCols(nu).noalias() = Pnext * stage.B;
+  PBA.rightCols(nx).noalias() = Pnext * stage.A;
+  auto update = HupdateTmp_.topLeftCorner(nxu, nxu);
+  update.topRows(nu).noalias() = stage.B.transpose() * PBA;
+  update.bottomRows(nx).noalias() = stage.A.transpose() * PBA;
+  H.triangularView<Eigen::Lower>() += update;
+  if (!choleskyInPlace(H.topLeftCorner(nu, nu))) {
+    return false;
+  }
+  const auto Lu = H.topLeftCorner(nu, nu).triangularView<Eigen::Lower>();
+  auto Lxu = H.bottomLeftCorner(nx, nu);
+  Lu.transpose().solveInPlace<Eigen::OnTheRight>(Lxu);  // Lxu = Hxu Lu^{-T}
+  auto Hxx = H.bottomRightCorner(nx, nx);
+  Hxx.selfadjointView<Eigen::Lower>().rankUpdate(Lxu, -1.0);  // P_k = Hxx - Lxu Lxu'
+  P_[k] = Hxx.selfadjointView<Eigen::Lower>();
+  pExplicit_[k] = 1;
+  factorInH_[k] = 0;
+  L_[k].triangularView<Eigen::Lower>() = Hxx;
+  sqrtValid_[k] = choleskyInPlace(L_[k]) ? 1 : 0;
+  L_[k].triangularView<Eigen::StrictlyUpper>().setZero();
+  return true;
+}
+
 QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
   const int N = dims_.horizon();
   QpStatus status;
+  std::fill(kValid_.begin(), kValid_.end(), 0);
   // Terminal stage: P_N = Q_N.
   P_[N] = qp.stages[N].Q;
+  pExplicit_[N] = 1;
   L_[N] = P_[N];
+  factorInH_[N] = 0;
   sqrtValid_[N] = choleskyInPlace(L_[N]) ? 1 : 0;
+  L_[N].triangularView<Eigen::StrictlyUpper>().setZero();
 
   for (int k = N - 1; k >= 0; --k) {
     const OcpQpStage& stage = qp.stages[k];
@@ -75,52 +138,68 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
     const int nxNext = dims_.nx[k + 1];
     const int nxu = nu + nx;
     matrix_t& H = H_[k];
-
-    // Lower triangle of the stage cost Hessian in the order [u; x].
-    H.topLeftCorner(nu, nu).triangularView<Eigen::Lower>() = stage.R;
-    H.bottomLeftCorner(nx, nu) = stage.S.transpose();
-    H.bottomRightCorner(nx, nx).triangularView<Eigen::Lower>() = stage.Q;
-
+    bool ok = false;
     if (sqrtValid_[k + 1]) {
-      // H += (L'[B A])' (L'[B A]) with P_{k+1} = L L'.
-      auto LtBA = LtBA_.topLeftCorner(nxNext, nxu);
-      const auto Lt = L_[k + 1].triangularView<Eigen::Lower>().transpose();
-      LtBA.leftCols(nu).noalias() = Lt * stage.B;
-      LtBA.rightCols(nx).noalias() = Lt * stage.A;
-      H.selfadjointView<Eigen::Lower>().rankUpdate(LtBA.transpose());
+      // Square-root step: N = [B A]' L_{k+1}, H = cost + N N', one Cholesky of H gives
+      // Lu, Lxu and L_k (the trailing block is chol(P_k)).
+      auto BAt = BAt_.topLeftCorner(nxu, nxNext);
+      BAt.topRows(nu) = stage.B.transpose();
+      BAt.bottomRows(nx) = stage.A.transpose();
+      auto Nm = N_.topLeftCorner(nxu, nxNext);
+      const Eigen::Ref<const matrix_t> Lnext = lowerFactor(k + 1);
+      kernels::gemmNN(nxu, nxNext, nxNext, 1.0, BAt.data(), static_cast<int>(BAt_.outerStride()),
+                      Lnext.data(), static_cast<int>(Lnext.outerStride()), Nm.data(),
+                      static_cast<int>(N_.outerStride()), true, true);
+      fillStageCost(stage, k);
+      kernels::syrkLowerNT(nxu, nxNext, 1.0, Nm.data(), static_cast<int>(N_.outerStride()),
+                           H.data(), static_cast<int>(H.outerStride()));
+      const int failed = kernels::choleskyLower(nxu, H.data(), static_cast<int>(H.outerStride()));
+      if (failed < 0) {
+        factorInH_[k] = 1;  // L_k is the trailing block of H's factor
+        sqrtValid_[k] = 1;
+        pExplicit_[k] = 0;
+        ok = true;
+      } else if (failed < nu) {
+        ok = false;  // input Hessian not p.d.
+      } else {
+        ok = factorizeStageClassical(qp, k);  // P_k only p.s.d.
+      }
     } else {
-      // Classical: H += [B A]' P [B A] (P only p.s.d.).
-      auto PBA = PBA_.topLeftCorner(nxNext, nxu);
-      PBA.leftCols(nu).noalias() = P_[k + 1] * stage.B;
-      PBA.rightCols(nx).noalias() = P_[k + 1] * stage.A;
-      auto update = HupdateTmp_.topLeftCorner(nxu, nxu);
-      update.topRows(nu).noalias() = stage.B.transpose() * PBA;
-      update.bottomRows(nx).noalias() = stage.A.transpose() * PBA;
-      H.triangularView<Eigen::Lower>() += update;
+      ok = factorizeStageClassical(qp, k);
     }
-
-    // Factor the input block: Huu = Lu Lu'.
-    if (!choleskyInPlace(H.topLeftCorner(nu, nu))) {
+    if (!ok) {
       status.success = false;
       status.message =
           "Riccati: input Hessian R + B'PB is not positive definite at stage " + std::to_string(k);
       return status;
     }
-    const auto Lu = H.topLeftCorner(nu, nu).triangularView<Eigen::Lower>();
-    auto Lxu = H.bottomLeftCorner(nx, nu);
-    // Lxu = Hxu Lu^{-T}
-    Lu.transpose().solveInPlace<Eigen::OnTheRight>(Lxu);
-    // P_k = Hxx - Lxu Lxu'
-    auto Hxx = H.bottomRightCorner(nx, nx);
-    Hxx.selfadjointView<Eigen::Lower>().rankUpdate(Lxu, -1.0);
-    P_[k] = Hxx.selfadjointView<Eigen::Lower>();
-    L_[k].triangularView<Eigen::Lower>() = Hxx;
-    sqrtValid_[k] = choleskyInPlace(L_[k]) ? 1 : 0;
-    // K_k = -Lu^{-T} Lxu'
-    K_[k].noalias() = -Lxu.transpose();
-    Lu.transpose().solveInPlace(K_[k]);
   }
   return status;
+}
+
+const matrix_t& RiccatiSolver::gain(int k) const {
+  if (!kValid_[k]) {
+    // K_k = -Lu^{-T} Lxu'
+    const int nx = dims_.nx[k];
+    const int nu = dims_.nu[k];
+    const matrix_t& H = H_[k];
+    K_[k].noalias() = -H.bottomLeftCorner(nx, nu).transpose();
+    H.topLeftCorner(nu, nu).triangularView<Eigen::Lower>().transpose().solveInPlace(K_[k]);
+    kValid_[k] = 1;
+  }
+  return K_[k];
+}
+
+const matrix_t& RiccatiSolver::valueHessian(int k) const {
+  if (!pExplicit_[k]) {
+    const Eigen::Ref<const matrix_t> L = lowerFactor(k);
+    // The storage above the diagonal of L holds garbage: copy the lower triangle first.
+    scratchL_.setZero(L.rows(), L.cols());
+    scratchL_.triangularView<Eigen::Lower>() = L;
+    P_[k].noalias() = scratchL_ * scratchL_.transpose();
+    pExplicit_[k] = 1;
+  }
+  return P_[k];
 }
 
 void RiccatiSolver::backSubstitute(const OcpQp& qp, OcpQpSolution& solution) {
@@ -133,7 +212,14 @@ void RiccatiSolver::backSubstitute(const OcpQp& qp, OcpQpSolution& solution) {
     const int nxNext = dims_.nx[k + 1];
     // t = P_{k+1} b_k + p_{k+1}
     auto t = t_.head(nxNext);
-    t.noalias() = P_[k + 1] * stage.b;
+    if (pExplicit_[k + 1]) {
+      t.noalias() = P_[k + 1] * stage.b;
+    } else {
+      auto v = v_.head(nxNext);
+      const Eigen::Ref<const matrix_t> L = lowerFactor(k + 1);
+      v.noalias() = L.triangularView<Eigen::Lower>().transpose() * stage.b;
+      t.noalias() = L.triangularView<Eigen::Lower>() * v;
+    }
     t += p_[k + 1];
     auto gu = gu_.head(nu);
     auto gx = gx_.head(nx);
@@ -155,15 +241,28 @@ void RiccatiSolver::backSubstitute(const OcpQp& qp, OcpQpSolution& solution) {
   solution.x[0] = qp.x0;
   for (int k = 0; k < N; ++k) {
     const OcpQpStage& stage = qp.stages[k];
-    solution.u[k] = kff_[k];
-    solution.u[k].noalias() += K_[k] * solution.x[k];
+    // u = k_k + K_k x = k_k - Lu^{-T} (Lxu' x): no need to form K.
+    const int nu = dims_.nu[k];
+    const int nx = dims_.nx[k];
+    auto l = l_.head(nu);
+    l.noalias() = H_[k].bottomLeftCorner(nx, nu).transpose() * solution.x[k];
+    H_[k].topLeftCorner(nu, nu).triangularView<Eigen::Lower>().transpose().solveInPlace(l);
+    solution.u[k] = kff_[k] - l;
     solution.x[k + 1] = stage.b;
     solution.x[k + 1].noalias() += stage.A * solution.x[k];
     solution.x[k + 1].noalias() += stage.B * solution.u[k];
   }
   for (int k = 0; k <= N; ++k) {
     solution.lambda[k] = p_[k];
-    solution.lambda[k].noalias() += P_[k] * solution.x[k];
+    if (pExplicit_[k]) {
+      solution.lambda[k].noalias() += P_[k] * solution.x[k];
+    } else {
+      const int nx = dims_.nx[k];
+      auto v = v_.head(nx);
+      const Eigen::Ref<const matrix_t> L = lowerFactor(k);
+      v.noalias() = L.triangularView<Eigen::Lower>().transpose() * solution.x[k];
+      solution.lambda[k].noalias() += L.triangularView<Eigen::Lower>() * v;
+    }
   }
 }
 

@@ -39,20 +39,31 @@ class RiccatiSolver {
   void backSubstitute(const OcpQp& qp, OcpQpSolution& solution);
 
   /// Results of the last solve: u_k = K_k x_k + k_k, V_k(x) = 1/2 x'P_k x + p_k'x + const.
-  const matrix_t& gain(int k) const { return K_[k]; }
+  /// K_k and P_k are formed on first request after a factorization (the solve itself only needs
+  /// the Cholesky factors), so a caller that does not ask for them does not pay for them.
+  const matrix_t& gain(int k) const;
   const vector_t& feedforward(int k) const { return kff_[k]; }
-  const matrix_t& valueHessian(int k) const { return P_[k]; }
+  const matrix_t& valueHessian(int k) const;
   const vector_t& valueGradient(int k) const { return p_[k]; }
 
  private:
   OcpQpDims dims_;
-  std::vector<matrix_t> H_;  ///< per stage (nu+nx)^2: [R S';S Q] + ..., then its factor
-  std::vector<matrix_t> P_;  ///< value Hessians (full symmetric)
-  std::vector<matrix_t> L_;  ///< Cholesky factors of P (lower), valid where sqrtValid_
+  /// Classical step for stage k (P_{k+1} only p.s.d., or P_k not p.d. in the fast path).
+  bool factorizeStageClassical(const OcpQp& qp, int k);
+  void fillStageCost(const OcpQpStage& stage, int k);
+  /// Lower Cholesky factor of P_k: the trailing block of H_k's factor, or L_k.
+  Eigen::Ref<const matrix_t> lowerFactor(int k) const;
+
+  std::vector<matrix_t> H_;          ///< per stage (nu+nx)^2: [R S';S Q] + ..., then its factor
+  mutable std::vector<matrix_t> P_;  ///< value Hessians (full symmetric) where pExplicit_
+  std::vector<matrix_t> L_;          ///< Cholesky factors of P (lower, zero upper) where sqrtValid_
   std::vector<char> sqrtValid_;
-  std::vector<matrix_t> K_;
+  mutable std::vector<char> pExplicit_, kValid_;
+  std::vector<char> factorInH_;
+  mutable matrix_t scratchL_;
+  mutable std::vector<matrix_t> K_;
   std::vector<vector_t> kff_, p_;
-  matrix_t LtBA_, PBA_, HupdateTmp_;
+  matrix_t BAt_, N_, PBA_, HupdateTmp_;
   vector_t t_, v_, gu_, gx_, l_;
 };
 

@@ -1,0 +1,170 @@
+#include "dense_kernels.h"
+
+#include <cmath>
+
+namespace ocs2::kernels {
+
+namespace {
+
+// Block sizes: 24 rows (3 AVX-512 or 6 AVX2 vectors) x 4 columns of accumulators stay in
+// registers; 72 = 3 x 24 and 48 = 2 x 24 cover the locomotion sizes without remainders.
+constexpr int kMb = 24;
+constexpr int kNb = 4;
+
+/// C(MB x NB) += alpha * sum_{p in [p0, p1)} A(:, p) * b(j, p), with b(j, p) = B[j*bsj + p*bsp].
+template <int MB, int NB>
+inline void microKernel(int p0, int p1, double alpha, const double* A, int lda, const double* B,
+                        long bsj, long bsp, double* C, int ldc, bool lowerB = false,
+                        bool overwrite = false) {
+  double acc[NB][MB];
+  for (int j = 0; j < NB; ++j) {
+    for (int i = 0; i < MB; ++i) {
+      acc[j][i] = 0.0;
+    }
+  }
+  if (lowerB) {
+    // Diagonal block of a lower-triangular B (p0 = first column of the block): b(j, p) = 0 for
+    // p < p0 + j, whatever the storage holds above the diagonal.
+    for (int p = p0; p < p0 + NB && p < p1; ++p) {
+      const double* a = A + static_cast<long>(p) * lda;
+      for (int j = 0; j < NB; ++j) {
+        const double b = p >= p0 + j ? B[j * bsj + p * bsp] : 0.0;
+        for (int i = 0; i < MB; ++i) {
+          acc[j][i] += a[i] * b;
+        }
+      }
+    }
+    p0 += NB;
+  }
+  for (int p = p0; p < p1; ++p) {
+    const double* a = A + static_cast<long>(p) * lda;
+    for (int j = 0; j < NB; ++j) {
+      const double b = B[j * bsj + p * bsp];
+      for (int i = 0; i < MB; ++i) {
+        acc[j][i] += a[i] * b;
+      }
+    }
+  }
+  for (int j = 0; j < NB; ++j) {
+    double* c = C + static_cast<long>(j) * ldc;
+    if (overwrite) {
+      for (int i = 0; i < MB; ++i) {
+        c[i] = alpha * acc[j][i];
+      }
+    } else {
+      for (int i = 0; i < MB; ++i) {
+        c[i] += alpha * acc[j][i];
+      }
+    }
+  }
+}
+
+/// Remainder blocks of any size (mb <= kMb, nb <= kNb), accumulated like the full kernel.
+inline void edgeKernel(int mb, int nb, int p0, int p1, double alpha, const double* A, int lda,
+                       const double* B, long bsj, long bsp, double* C, int ldc, bool lowerB = false,
+                       bool overwrite = false) {
+  double acc[kNb][kMb];
+  for (int j = 0; j < kNb; ++j) {
+    for (int i = 0; i < kMb; ++i) {
+      acc[j][i] = 0.0;
+    }
+  }
+  for (int p = p0; p < p1; ++p) {
+    const double* a = A + static_cast<long>(p) * lda;
+    for (int j = 0; j < nb; ++j) {
+      const double b = (!lowerB || p >= p0 + j) ? B[j * bsj + p * bsp] : 0.0;
+      for (int i = 0; i < mb; ++i) {
+        acc[j][i] += a[i] * b;
+      }
+    }
+  }
+  for (int j = 0; j < nb; ++j) {
+    double* c = C + static_cast<long>(j) * ldc;
+    for (int i = 0; i < mb; ++i) {
+      c[i] = (overwrite ? 0.0 : c[i]) + alpha * acc[j][i];
+    }
+  }
+}
+
+/// C(m x n) += alpha * A(m x k) * b(:, :)' over columns, with a per-column-block start p0(j0).
+inline void blockLoop(int rowStart, int m, int n, int k, double alpha, const double* A, int lda,
+                      const double* B, long bsj, long bsp, double* C, int ldc, bool lowerB,
+                      bool lowerC, bool overwrite) {
+  for (int j0 = 0; j0 < n; j0 += kNb) {
+    const int nb = n - j0 < kNb ? n - j0 : kNb;
+    const int p0 = lowerB ? j0 : 0;
+    // Lower C: start at the row block containing the diagonal (full blocks; the few entries
+    // above the diagonal that this touches are documented as garbage).
+    const int i0 = lowerC ? (j0 / kMb) * kMb : rowStart;
+    const double* Bj = B + j0 * bsj;
+    for (int i = i0; i < m; i += kMb) {
+      const int mb = m - i < kMb ? m - i : kMb;
+      double* Cij = C + i + static_cast<long>(j0) * ldc;
+      const double* Ai = A + i;
+      if (mb == kMb && nb == kNb) {
+        microKernel<kMb, kNb>(p0, k, alpha, Ai, lda, Bj, bsj, bsp, Cij, ldc, lowerB, overwrite);
+      } else {
+        edgeKernel(mb, nb, p0, k, alpha, Ai, lda, Bj, bsj, bsp, Cij, ldc, lowerB, overwrite);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void gemmNN(int m, int n, int k, double alpha, const double* A, int lda, const double* B, int ldb,
+            double* C, int ldc, bool lowerB, bool overwrite) {
+  // b(j, p) = B(p, j) = B[p + j*ldb]
+  blockLoop(0, m, n, k, alpha, A, lda, B, ldb, 1, C, ldc, lowerB, false, overwrite);
+}
+
+void syrkLowerNT(int n, int k, double alpha, const double* A, int lda, double* C, int ldc) {
+  // b(j, p) = A(j, p) = A[j + p*lda]; only row blocks at or below each column block.
+  blockLoop(0, n, n, k, alpha, A, lda, A, 1, lda, C, ldc, false, true, false);
+}
+
+int choleskyLower(int n, double* A, int lda) {
+  for (int j0 = 0; j0 < n; j0 += kNb) {
+    const int nb = n - j0 < kNb ? n - j0 : kNb;
+    // Left-looking panel update: A(j0:n, j0:j0+nb) -= A(j0:n, 0:j0) A(j0:j0+nb, 0:j0)'.
+    if (j0 > 0) {
+      // Rows from the start of the row block holding the diagonal: full register blocks; the
+      // rows above j0 it also updates are in the (unused) upper triangle.
+      const int i0 = (j0 / kMb) * kMb;
+      double* panel = A + i0 + static_cast<long>(j0) * lda;
+      const double* left = A + i0;
+      for (int i = 0; i < n - i0; i += kMb) {
+        const int mb = n - i0 - i < kMb ? n - i0 - i : kMb;
+        if (mb == kMb && nb == kNb) {
+          microKernel<kMb, kNb>(0, j0, -1.0, left + i, lda, A + j0, 1, lda, panel + i, lda);
+        } else {
+          edgeKernel(mb, nb, 0, j0, -1.0, left + i, lda, A + j0, 1, lda, panel + i, lda);
+        }
+      }
+    }
+    // Unblocked factorization of the panel.
+    for (int j = j0; j < j0 + nb; ++j) {
+      double* colj = A + static_cast<long>(j) * lda;
+      for (int p = j0; p < j; ++p) {
+        const double* colp = A + static_cast<long>(p) * lda;
+        const double ljp = colp[j];
+        for (int i = j; i < n; ++i) {
+          colj[i] -= colp[i] * ljp;
+        }
+      }
+      const double d = colj[j];
+      if (!(d > 0.0)) {
+        return j;
+      }
+      const double l = std::sqrt(d);
+      const double inv = 1.0 / l;
+      colj[j] = l;
+      for (int i = j + 1; i < n; ++i) {
+        colj[i] *= inv;
+      }
+    }
+  }
+  return -1;
+}
+
+}  // namespace ocs2::kernels

@@ -1,0 +1,25 @@
+#pragma once
+
+// Register-blocked dense kernels for the Riccati recursion on raw column-major storage.
+// This translation unit is the only one compiled for the host CPU (-march=native): it includes
+// no Eigen and no standard-library templates, so nothing it emits can clash (ODR) with code
+// compiled for the baseline instruction set, and Eigen's ISA-dependent heap alignment is never
+// involved (all memory is owned by Eigen objects of the baseline code).
+
+namespace ocs2::kernels {
+
+/// C(m x n) (+)= alpha * A(m x k) * B(k x n), all column-major (overwrite: C = ..., else +=).
+/// If lowerB, only the lower triangle of B is read (its strict upper part may hold anything).
+void gemmNN(int m, int n, int k, double alpha, const double* A, int lda, const double* B, int ldb,
+            double* C, int ldc, bool lowerB, bool overwrite);
+
+/// Lower triangle (plus whole diagonal blocks) of C(n x n) += alpha * A(n x k) * A(n x k)'.
+/// Entries strictly above the diagonal inside a diagonal block are overwritten with garbage.
+void syrkLowerNT(int n, int k, double alpha, const double* A, int lda, double* C, int ldc);
+
+/// In-place lower Cholesky of the n x n column-major matrix (lower triangle read and written;
+/// entries above the diagonal may be overwritten with garbage).
+/// Returns -1 on success, else the first column whose pivot is not positive.
+int choleskyLower(int n, double* A, int lda);
+
+}  // namespace ocs2::kernels
