@@ -73,7 +73,10 @@ void RiccatiSolver::fillStageCost(const OcpQpStage& stage, int k) {
   const int nu = dims_.nu[k];
   // Full block copies (contiguous, vectorized); the upper triangle is never read.
   H.topLeftCorner(nu, nu) = stage.R;
-  H.bottomLeftCorner(nx, nu) = stage.S.transpose();
+  if (nu > 0) {
+    kernels::transposeCopy(nu, nx, stage.S.data(), static_cast<int>(stage.S.outerStride()),
+                           H.data() + nu, static_cast<int>(H.outerStride()));
+  }
   H.bottomRightCorner(nx, nx) = stage.Q;
 }
 
@@ -143,8 +146,13 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
       // Square-root step: N = [B A]' L_{k+1}, H = cost + N N', one Cholesky of H gives
       // Lu, Lxu and L_k (the trailing block is chol(P_k)).
       auto BAt = BAt_.topLeftCorner(nxu, nxNext);
-      BAt.topRows(nu) = stage.B.transpose();
-      BAt.bottomRows(nx) = stage.A.transpose();
+      const int ldBAt = static_cast<int>(BAt_.outerStride());
+      if (nu > 0) {
+        kernels::transposeCopy(nxNext, nu, stage.B.data(), static_cast<int>(stage.B.outerStride()),
+                               BAt.data(), ldBAt);
+      }
+      kernels::transposeCopy(nxNext, nx, stage.A.data(), static_cast<int>(stage.A.outerStride()),
+                             BAt.data() + nu, ldBAt);
       auto Nm = N_.topLeftCorner(nxu, nxNext);
       const Eigen::Ref<const matrix_t> Lnext = lowerFactor(k + 1);
       kernels::gemmNN(nxu, nxNext, nxNext, 1.0, BAt.data(), static_cast<int>(BAt_.outerStride()),

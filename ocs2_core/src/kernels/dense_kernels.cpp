@@ -167,4 +167,20 @@ int choleskyLower(int n, double* A, int lda) {
   return -1;
 }
 
+void transposeCopy(int m, int n, const double* A, int lda, double* B, int ldb) {
+  constexpr int kTile = 8;
+  for (int j0 = 0; j0 < n; j0 += kTile) {
+    const int jn = n - j0 < kTile ? n - j0 : kTile;
+    for (int i0 = 0; i0 < m; i0 += kTile) {
+      const int in = m - i0 < kTile ? m - i0 : kTile;
+      for (int j = j0; j < j0 + jn; ++j) {
+        const double* a = A + static_cast<long>(j) * lda;
+        for (int i = i0; i < i0 + in; ++i) {
+          B[j + static_cast<long>(i) * ldb] = a[i];
+        }
+      }
+    }
+  }
+}
+
 }  // namespace ocs2::kernels

@@ -23,3 +23,10 @@ void syrkLowerNT(int n, int k, double alpha, const double* A, int lda, double* C
 int choleskyLower(int n, double* A, int lda);
 
 }  // namespace ocs2::kernels
+
+namespace ocs2::kernels {
+
+/// B(n x m) = A(m x n)', column-major (cache-blocked).
+void transposeCopy(int m, int n, const double* A, int lda, double* B, int ldb);
+
+}  // namespace ocs2::kernels
