@@ -90,9 +90,14 @@ int runBenchQp(const std::vector<std::string>& args) {
   solution.resize(dims);
   std::vector<ocs2::vector_t> fullInputs(N + 1);
   ocs2::QpStatus status;
-  bool projectionOk = true;
   int iterations = 0;
+  bool projectionOk = true;
   for (int k = 0; k <= N; ++k) {
+    if (k < N && neq > 0) {
+      projectionOk = ocs2::computeEqualityProjection(
+                         nodes[k].equalities, nodes[k].projectionWorkspace, nodes[k].projection) &&
+                     projectionOk;
+    }
     ocs2::assembleQpStage(nodes[k], k == N, qp.stages[k]);
   }
   // Timed: projection + assembly of the projected QP (only with equalities), QP solve, expansion.
