@@ -43,4 +43,5 @@
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>std_srvs</test_depend>
 </package>

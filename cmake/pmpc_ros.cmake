@@ -33,3 +33,42 @@ pmpc_ros_add_node(perception_node SOURCES src/nodes/perception_node.cpp
                   LIBS pmpc_config ${PCL_LIBRARIES})
 target_include_directories(perception_node SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(perception_node PRIVATE ${PCL_DEFINITIONS})
+
+# ------------------------------------------------------------------------------------ tests
+# Adapters without a ROS master (plain gtest).
+pmpc_add_gtest(test_ros_adapters SOURCES test/ros/test_ros_adapters.cpp
+               LIBS pmpc_ros_adapters pmpc_model pmpc_config)
+
+# rostest suites: one test-node binary, each .test file picks its cases with --gtest_filter.
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_executable(rostest_pmpc_nodes EXCLUDE_FROM_ALL test/ros/rostest_nodes.cpp)
+  target_link_libraries(rostest_pmpc_nodes PRIVATE pmpc_ros_adapters pmpc_model pmpc_config
+                                                   ${GTEST_LIBRARIES})
+  target_include_directories(rostest_pmpc_nodes PRIVATE ${PMPC_GENERATED_INCLUDE_DIR})
+  target_include_directories(rostest_pmpc_nodes SYSTEM PRIVATE ${GTEST_INCLUDE_DIRS})
+  pmpc_strict_warnings(rostest_pmpc_nodes)
+  # Built with `make tests` (catkin's test target), like the gtests.
+  if(TARGET tests)
+    add_dependencies(tests rostest_pmpc_nodes)
+  endif()
+  set(PMPC_ROSTEST_DEPENDENCIES rostest_pmpc_nodes sim_node perception_node)
+  add_rostest(test/ros/sim_node_rates.test DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES})
+  add_rostest(test/ros/perception_node_rate.test DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES})
+
+  # Record + replay round trip: two suites sharing one bag, ordered by a CTest fixture.
+  set(PMPC_ROSTEST_BAG ${CMAKE_CURRENT_BINARY_DIR}/rostest_bags/roundtrip.bag)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/rostest_bags)
+  configure_file(test/ros/record_run.test.in ${CMAKE_CURRENT_BINARY_DIR}/rostest/record_run.test
+                 @ONLY)
+  configure_file(test/ros/replay_roundtrip.test.in
+                 ${CMAKE_CURRENT_BINARY_DIR}/rostest/replay_roundtrip.test @ONLY)
+  add_rostest(${CMAKE_CURRENT_BINARY_DIR}/rostest/record_run.test
+              DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES})
+  add_rostest(${CMAKE_CURRENT_BINARY_DIR}/rostest/replay_roundtrip.test
+              DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES})
+  set_tests_properties(_ctest_${PROJECT_NAME}_rostest_rostest_record_run.test
+                       PROPERTIES FIXTURES_SETUP pmpc_rosbag)
+  set_tests_properties(_ctest_${PROJECT_NAME}_rostest_rostest_replay_roundtrip.test
+                       PROPERTIES FIXTURES_REQUIRED pmpc_rosbag)
+endif()

@@ -37,9 +37,11 @@ PACKAGES=(
   libroscpp-dev ros-message-generation ros-message-runtime libros-rosgraph-msgs-dev
   libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
   ros-std-msgs ros-geometry-msgs ros-sensor-msgs ros-nav-msgs ros-visualization-msgs ros-tf2-msgs
-  libtf2-ros-dev librosbag-dev python3-rosbag libpcl-conversions-dev
+  libtf2-ros-dev librosbag-dev python3-rosbag libpcl-conversions-dev libstd-srvs-dev
   python3-roslaunch python3-rosmaster rosout librostest-dev python3-rostest
   python3-rostopic python3-rosnode ros-robot-state-publisher rviz
+  # experiments: PNG plots from CSV (scripts/plot_segway.py, run with /usr/bin/python3)
+  python3-matplotlib
 )
 
 missing=()

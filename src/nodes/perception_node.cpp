@@ -1,10 +1,13 @@
 // perception_node: depth point clouds + tf2 -> pmpc_perception TerrainModel (thesis section 6.3).
 //
 // Subscribes depth/points (sensor_msgs/PointCloud2 in any sensor frame tf2 can place in
-// ~world_frame at the cloud's stamp; a tf2 MessageFilter holds each cloud until its transform is
-// there). Each cloud is fused into a robot-centred elevation map (config/perception.yaml, the
-// file the CLI reads) that follows ~robot_frame. At ~update_rate [Hz] of the clouds' stamps the
-// whole pipeline runs and publishes
+// ~world_frame at the cloud's stamp). Clouds wait in arrival order until tf2 has their transform
+// and tf2 also holds a newer sample (head of line first, so neither the order in which clouds are
+// fused nor the rounding of the looked-up pose depends on when tf arrives; tf2's MessageFilter
+// gives neither guarantee and was seen to lose a cloud now and then). Each
+// cloud is fused into a robot-centred elevation map (config/perception.yaml, the file the CLI
+// reads) that follows ~robot_frame. At ~update_rate [Hz] of the clouds' stamps the whole pipeline
+// runs and publishes
 //   terrain              perceptive_mpc/SegmentedTerrain (layers + planar regions)
 //   terrain/elevation    sensor_msgs/PointCloud2 (x, y, elevation, steppability) for rviz
 //   terrain/regions      visualization_msgs/MarkerArray (region boundaries, holes, shrunk rims)
@@ -18,11 +21,11 @@
 #include <memory>
 #include <string>
 
-#include <message_filters/subscriber.h>
+#include <deque>
+
 #include <pcl_conversions/pcl_conversions.h>
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
-#include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
 
 #include "node_params.h"
@@ -67,19 +70,15 @@ class PerceptionNode {
         robotFrame_(stringParam(pnh, "robot_frame", "base")),
         updatePeriod_(1.0 / doubleParam(pnh, "update_rate", 20.0, 0.1, 1000.0)),
         tfListener_(tfBuffer_) {
-    const int queue = intParam(pnh, "cloud_queue_size", 1000, 1, 100000);
+    queueLimit_ = static_cast<std::size_t>(intParam(pnh, "cloud_queue_size", 1000, 1, 100000));
     terrainPub_ = nh.advertise<perceptive_mpc::SegmentedTerrain>("terrain", 10);
     elevationPub_ = nh.advertise<sensor_msgs::PointCloud2>("terrain/elevation", 2);
     regionPub_ = nh.advertise<visualization_msgs::MarkerArray>("terrain/regions", 2);
-    cloudSub_.subscribe(nh, "depth/points", static_cast<std::uint32_t>(queue));
-    filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(
-        cloudSub_, tfBuffer_, worldFrame_, static_cast<std::uint32_t>(queue), nh);
-    filter_->registerCallback(&PerceptionNode::onCloud, this);
-    filter_->registerFailureCallback(
-        [this](const sensor_msgs::PointCloud2::ConstPtr& cloud,
-               tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
-          onTransformFailure(cloud, reason);
-        });
+    cloudSub_ = nh.subscribe("depth/points", static_cast<std::uint32_t>(queueLimit_),
+                             &PerceptionNode::onCloud, this);
+    // Retries the waiting clouds as tf2 fills up (affects latency only, never the order).
+    retryTimer_ = nh.createWallTimer(ros::WallDuration(0.005),
+                                     [this](const ros::WallTimerEvent&) { processPending(); });
     ROS_INFO("perception_node: %d x %d map at %.3f m, terrain every %.3f s in %s",
              map_.geometry.rows, map_.geometry.cols, params_.resolution, updatePeriod_,
              worldFrame_.c_str());
@@ -96,38 +95,54 @@ class PerceptionNode {
 
  private:
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& cloud) {
-    const ros::Time cloudStamp = cloud->header.stamp;
+    pending_.push_back(cloud);
+    processPending();
+  }
+
+  /// Fuses waiting clouds in arrival order while tf2 can place them; drops the oldest (with a
+  /// warning) only when more than cloud_queue_size wait.
+  void processPending() {
+    while (!pending_.empty()) {
+      const sensor_msgs::PointCloud2::ConstPtr cloud = pending_.front();
+      // Ready once tf2 holds data *after* the stamp: the lookup at the stamp then always takes
+      // tf2's interpolation path (ratio 0), whose result can differ in the last bits from the
+      // newest-sample path. Without this, live and replayed runs differ by rounding.
+      const ros::Time after = cloud->header.stamp + ros::Duration(0, 1);
+      std::string error;
+      const bool ready =
+          tfBuffer_.canTransform(worldFrame_, cloud->header.frame_id, after, &error) &&
+          tfBuffer_.canTransform(worldFrame_, robotFrame_, after, &error);
+      if (!ready && pending_.size() <= queueLimit_) {
+        return;  // wait for tf
+      }
+      pending_.pop_front();
+      if (ready) {
+        fuse(*cloud);
+      } else {
+        ++droppedClouds_;
+        ROS_WARN_THROTTLE(1.0, "perception_node: dropped cloud in frame '%s' at %.4f s: %s",
+                          cloud->header.frame_id.c_str(), cloud->header.stamp.toSec(),
+                          error.c_str());
+      }
+    }
+  }
+
+  void fuse(const sensor_msgs::PointCloud2& cloud) {
+    const ros::Time cloudStamp = cloud.header.stamp;
     if (cloudCount_ > 0 && cloudStamp > lastFused_ &&
         (lastUpdate_.isZero() || (lastFused_ - lastUpdate_).toSec() >= updatePeriod_ - 1e-6)) {
       publishTerrain();
     }
-    geometry_msgs::TransformStamped sensorInWorld;
-    geometry_msgs::TransformStamped robotInWorld;
-    try {
-      sensorInWorld = tfBuffer_.lookupTransform(worldFrame_, cloud->header.frame_id, cloudStamp);
-      robotInWorld = tfBuffer_.lookupTransform(worldFrame_, robotFrame_, cloudStamp);
-    } catch (const tf2::TransformException& error) {
-      ++droppedClouds_;
-      ROS_WARN_THROTTLE(1.0, "perception_node: %s", error.what());
-      return;
-    }
+    const Eigen::Isometry3d sensorInWorld = toIsometry(
+        tfBuffer_.lookupTransform(worldFrame_, cloud.header.frame_id, cloudStamp).transform);
+    const Eigen::Isometry3d robotInWorld =
+        toIsometry(tfBuffer_.lookupTransform(worldFrame_, robotFrame_, cloudStamp).transform);
     pcl::PointCloud<pcl::PointXYZ> points;
-    pcl::fromROSMsg(*cloud, points);
-    const Eigen::Isometry3d robotPose = toIsometry(robotInWorld.transform);
-    map_.moveTo(robotPose.translation().head<2>());
-    perception::fusePointCloud(map_, points, toIsometry(sensorInWorld.transform), params_.fusion);
+    pcl::fromROSMsg(cloud, points);
+    map_.moveTo(robotInWorld.translation().head<2>());
+    perception::fusePointCloud(map_, points, sensorInWorld, params_.fusion);
     lastFused_ = cloudStamp;
     ++cloudCount_;
-  }
-
-  void onTransformFailure(const sensor_msgs::PointCloud2::ConstPtr& cloud,
-                          tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
-    ++droppedClouds_;
-    ROS_WARN_THROTTLE(1.0,
-                      "perception_node: dropped cloud in frame '%s' at %.4f s (tf2 filter "
-                      "reason %d)",
-                      cloud->header.frame_id.c_str(), cloud->header.stamp.toSec(),
-                      static_cast<int>(reason));
   }
 
   void publishTerrain() {
@@ -157,8 +172,10 @@ class PerceptionNode {
 
   tf2_ros::Buffer tfBuffer_;
   tf2_ros::TransformListener tfListener_;
-  message_filters::Subscriber<sensor_msgs::PointCloud2> cloudSub_;
-  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> filter_;
+  ros::Subscriber cloudSub_;
+  ros::WallTimer retryTimer_;
+  std::deque<sensor_msgs::PointCloud2::ConstPtr> pending_;
+  std::size_t queueLimit_ = 1000;
   ros::Publisher terrainPub_, elevationPub_, regionPub_;
 
   ros::Time lastFused_;

@@ -1,0 +1,407 @@
+// Test node of the rostest suites in test/ros (one binary; each .test file selects its case with
+// --gtest_filter). Everything is judged in simulated time through the messages' stamps: no sleeps
+// for synchronisation and no wall-clock thresholds. Waits spin the callback queue until a
+// condition holds; a generous wall-clock guard only turns a hang into a failure.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_srvs/SetBool.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include "perceptive_mpc/FootContacts.h"
+#include "perceptive_mpc/SegmentedTerrain.h"
+#include "perceptive_mpc/config/config_node.h"
+#include "perceptive_mpc/model/robot_description.h"
+#include "terrain_messages.h"
+
+namespace {
+
+constexpr double kWallGuardSeconds = 240.0;   // hang guard only; rostest's time-limit is longer
+constexpr std::int64_t kTickNs = 2'500'000;   // 400 Hz control tick
+constexpr std::int64_t kScanNs = 50'000'000;  // 20 Hz depth scans and terrain updates
+
+/// Processes callbacks until `done()` (true) or the wall-clock guard expires (false).
+template <typename Done>
+bool spinUntil(Done done) {
+  const ros::WallTime guard = ros::WallTime::now() + ros::WallDuration(kWallGuardSeconds);
+  while (ros::ok() && !done()) {
+    if (ros::WallTime::now() > guard) {
+      return false;
+    }
+    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.01));
+  }
+  return done();
+}
+
+std::int64_t ns(const ros::Time& t) {
+  return static_cast<std::int64_t>(t.toNSec());
+}
+
+/// Stamps received on one topic, in arrival order.
+struct StampLog {
+  std::vector<std::int64_t> stamps;
+  void add(const ros::Time& t) { stamps.push_back(ns(t)); }
+  std::int64_t last() const { return stamps.empty() ? -1 : stamps.back(); }
+  /// Stamps in [from, to].
+  std::vector<std::int64_t> within(std::int64_t from, std::int64_t to) const {
+    std::vector<std::int64_t> out;
+    std::copy_if(stamps.begin(), stamps.end(), std::back_inserter(out),
+                 [&](std::int64_t s) { return s >= from && s <= to; });
+    return out;
+  }
+};
+
+/// Every stamp from `from` to `to` in steps of `step`, exactly once and in order.
+void expectEveryStep(const std::vector<std::int64_t>& stamps, std::int64_t from, std::int64_t to,
+                     std::int64_t step, const std::string& topic) {
+  std::vector<std::int64_t> expected;
+  for (std::int64_t s = from; s <= to; s += step) {
+    expected.push_back(s);
+  }
+  EXPECT_EQ(stamps, expected) << topic << ": expected one message every " << step * 1e-9
+                              << " s of simulated time from " << from * 1e-9 << " to " << to * 1e-9
+                              << " s";
+}
+
+/// First difference between two terrain messages ("" if none), for the failure message.
+std::string firstDifference(const perceptive_mpc::SegmentedTerrain& a,
+                            const perceptive_mpc::SegmentedTerrain& b) {
+  const auto layer = [](const char* name, const std::vector<float>& x,
+                        const std::vector<float>& y) -> std::string {
+    if (x.size() != y.size()) {
+      return std::string(name) + " sizes differ";
+    }
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (std::memcmp(&x[i], &y[i], sizeof(float)) != 0) {
+        return std::string(name) + "[" + std::to_string(i) + "]: " + std::to_string(x[i]) + " vs " +
+               std::to_string(y[i]);
+      }
+    }
+    return "";
+  };
+  if (a.rows != b.rows || a.cols != b.cols || a.origin_x != b.origin_x ||
+      a.origin_y != b.origin_y) {
+    return "grid";
+  }
+  for (const std::string& d : {layer("elevation", a.elevation, b.elevation),
+                               layer("steppability", a.steppability, b.steppability),
+                               layer("region_labels", a.region_labels, b.region_labels),
+                               layer("torso_height", a.torso_height, b.torso_height),
+                               layer("sdf_elevation", a.sdf_elevation, b.sdf_elevation)}) {
+    if (!d.empty()) {
+      return d;
+    }
+  }
+  for (std::size_t r = 0; r < std::min(a.regions.size(), b.regions.size()); ++r) {
+    if (a.regions[r] != b.regions[r]) {
+      return "region " + std::to_string(r);
+    }
+  }
+  return a.regions.size() == b.regions.size() ? "" : "region count";
+}
+
+std::vector<std::uint8_t> serialize(const perceptive_mpc::SegmentedTerrain& msg) {
+  std::vector<std::uint8_t> bytes(ros::serialization::serializationLength(msg));
+  ros::serialization::OStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+  ros::serialization::serialize(stream, msg);
+  return bytes;
+}
+
+// ------------------------------------------------------------------------------------ sim_node
+
+// The test is the controller: it answers every observation with joint-PD torques stamped like the
+// observation (joint names in reverse order, to exercise the name mapping), and checks that the
+// simulation advanced exactly one 2.5 ms tick per command, published every stream once per tick
+// (clouds: 4 sensors every 50 ms), and reports the torques it applied.
+TEST(SimNode, LockstepPublishesEveryStreamAtItsRateInSimTime) {
+  ros::NodeHandle nh;
+  const pmpc::model::RobotDescription robot = pmpc::model::loadRobotDescription();
+  const std::size_t n = robot.jointNames.size();
+  std::vector<std::string> reversedNames(robot.jointNames.rbegin(), robot.jointNames.rend());
+
+  ros::Publisher command = nh.advertise<sensor_msgs::JointState>("joint_torques", 100);
+  ASSERT_TRUE(spinUntil([&] { return command.getNumSubscribers() > 0; }))
+      << "sim_node never subscribed to joint_torques";
+
+  StampLog joints, odom, imu, contacts, clock, tf;
+  std::map<std::int64_t, std::multiset<std::string>> clouds;
+  std::map<std::int64_t, std::uint32_t> pointsPerScan;
+  std::map<std::int64_t, std::vector<double>> sentTorques;  // canonical order, by stamp
+  double worstTorqueEcho = 0.0;
+  double lastBaseHeight = 0.0;
+  const double kp = 200.0;  // [N m/rad], the test's own gains
+  const double kd = 5.0;    // [N m s/rad]
+
+  const auto onJoints = [&](const sensor_msgs::JointState::ConstPtr& msg) {
+    joints.add(msg->header.stamp);
+    ASSERT_EQ(msg->name, robot.jointNames);
+    ASSERT_EQ(msg->position.size(), n);
+    // The applied torques reported now are the ones commanded for the previous tick.
+    const auto previous = sentTorques.find(ns(msg->header.stamp) - kTickNs);
+    if (previous != sentTorques.end()) {
+      for (std::size_t j = 0; j < n; ++j) {
+        worstTorqueEcho = std::max(worstTorqueEcho, std::abs(msg->effort[j] - previous->second[j]));
+      }
+    }
+    sensor_msgs::JointState answer;
+    answer.header.stamp = msg->header.stamp;
+    answer.name = reversedNames;
+    std::vector<double> canonical(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      canonical[j] =
+          kp * (robot.nominalJointAngles(static_cast<Eigen::Index>(j)) - msg->position[j]) -
+          kd * msg->velocity[j];
+    }
+    answer.effort.assign(canonical.rbegin(), canonical.rend());
+    sentTorques[ns(msg->header.stamp)] = canonical;
+    command.publish(answer);
+  };
+  const std::uint32_t q = 2000;
+  ros::Subscriber s1 = nh.subscribe<sensor_msgs::JointState>("joint_states", q, onJoints);
+  ros::Subscriber s2 =
+      nh.subscribe<nav_msgs::Odometry>("odom", q, [&](const nav_msgs::Odometry::ConstPtr& m) {
+        odom.add(m->header.stamp);
+        lastBaseHeight = m->pose.pose.position.z;
+        EXPECT_EQ(m->header.frame_id, "odom");
+        EXPECT_EQ(m->child_frame_id, "base");
+      });
+  ros::Subscriber s3 = nh.subscribe<sensor_msgs::Imu>(
+      "imu", q, [&](const sensor_msgs::Imu::ConstPtr& m) { imu.add(m->header.stamp); });
+  ros::Subscriber s4 = nh.subscribe<perceptive_mpc::FootContacts>(
+      "contacts", q, [&](const perceptive_mpc::FootContacts::ConstPtr& m) {
+        contacts.add(m->header.stamp);
+        EXPECT_EQ(m->feet.size(), 4U);
+      });
+  ros::Subscriber s5 = nh.subscribe<rosgraph_msgs::Clock>(
+      "/clock", q, [&](const rosgraph_msgs::Clock::ConstPtr& m) { clock.add(m->clock); });
+  ros::Subscriber s6 =
+      nh.subscribe<tf2_msgs::TFMessage>("/tf", q, [&](const tf2_msgs::TFMessage::ConstPtr& m) {
+        for (const auto& t : m->transforms) {
+          if (t.header.frame_id == "odom" && t.child_frame_id == "base") {
+            tf.add(t.header.stamp);
+          }
+        }
+      });
+  ros::Subscriber s7 = nh.subscribe<sensor_msgs::PointCloud2>(
+      "depth/points", q, [&](const sensor_msgs::PointCloud2::ConstPtr& m) {
+        clouds[ns(m->header.stamp)].insert(m->header.frame_id);
+        pointsPerScan[ns(m->header.stamp)] += m->width * m->height;
+      });
+
+  // One simulated second past the first observation, seen on every stream (each topic arrives
+  // in order, so a stamp past the window means the whole window has arrived).
+  ASSERT_TRUE(spinUntil([&] { return !joints.stamps.empty(); })) << "no joint_states";
+  const std::int64_t t0 = joints.stamps.front();
+  const std::int64_t t1 = t0 + 400 * kTickNs;
+  const std::int64_t pastWindow = t1 + kScanNs;
+  ASSERT_TRUE(spinUntil([&] {
+    return std::min({joints.last(), odom.last(), imu.last(), contacts.last(), clock.last(),
+                     tf.last(), clouds.empty() ? -1 : clouds.rbegin()->first}) > pastWindow;
+  })) << "streams stalled at joint_states "
+      << joints.last() * 1e-9 << " s";
+  command.shutdown();  // the simulation now waits for a command that never comes
+
+  expectEveryStep(joints.within(t0, t1), t0, t1, kTickNs, "joint_states");
+  expectEveryStep(odom.within(t0, t1), t0, t1, kTickNs, "odom");
+  expectEveryStep(imu.within(t0, t1), t0, t1, kTickNs, "imu");
+  expectEveryStep(contacts.within(t0, t1), t0, t1, kTickNs, "contacts");
+  expectEveryStep(clock.within(t0, t1), t0, t1, kTickNs, "/clock");
+  expectEveryStep(tf.within(t0, t1), t0, t1, kTickNs, "/tf odom->base");
+
+  std::vector<std::int64_t> scanStamps;
+  for (const auto& [stamp, frames] : clouds) {
+    if (stamp >= t0 && stamp <= t1) {
+      scanStamps.push_back(stamp);
+      EXPECT_EQ(frames, (std::multiset<std::string>{"depth_front", "depth_left", "depth_rear",
+                                                    "depth_right"}))
+          << "scan at " << stamp * 1e-9 << " s";
+      EXPECT_GT(pointsPerScan[stamp], 500U) << "flat ground all around a standing robot";
+    }
+  }
+  ASSERT_FALSE(scanStamps.empty());
+  expectEveryStep(scanStamps, scanStamps.front(), scanStamps.back(), kScanNs, "depth/points");
+  EXPECT_GE(scanStamps.size(), 20U);
+
+  EXPECT_LT(worstTorqueEcho, 1e-9) << "joint_states.effort must echo the applied command";
+  EXPECT_GT(lastBaseHeight, 0.4) << "the commanded joint PD should hold the robot up";
+}
+
+// ------------------------------------------------------------------------------ perception_node
+
+// sim_node in real time (stand fallback) feeds perception_node. Terrain updates must come every
+// 50 ms of cloud time, each covering exactly the clouds up to its stamp, and describe the flat
+// ground (z = 0) under the robot. The visualisation topics must match the terrain message.
+TEST(PerceptionNode, PublishesTerrainEvery50msOfCloudTime) {
+  ros::NodeHandle nh;
+  std::vector<perceptive_mpc::SegmentedTerrain::ConstPtr> terrains;
+  std::map<std::int64_t, int> cloudsPerStamp;
+  std::map<std::int64_t, std::uint32_t> elevationPoints;
+  std::size_t regionArrays = 0;
+  double robotX = 0.0;
+  double robotY = 0.0;
+  ros::Subscriber terrainSub = nh.subscribe<perceptive_mpc::SegmentedTerrain>(
+      "terrain", 100,
+      [&](const perceptive_mpc::SegmentedTerrain::ConstPtr& m) { terrains.push_back(m); });
+  ros::Subscriber elevationSub = nh.subscribe<sensor_msgs::PointCloud2>(
+      "terrain/elevation", 100, [&](const sensor_msgs::PointCloud2::ConstPtr& m) {
+        elevationPoints[ns(m->header.stamp)] = m->width;
+      });
+  ros::Subscriber regionSub = nh.subscribe<visualization_msgs::MarkerArray>(
+      "terrain/regions", 100,
+      [&](const visualization_msgs::MarkerArray::ConstPtr&) { ++regionArrays; });
+  // The sim waits for 2 subscribers on depth/points and /tf: perception_node and this test.
+  ros::Subscriber cloudSub = nh.subscribe<sensor_msgs::PointCloud2>(
+      "depth/points", 1000,
+      [&](const sensor_msgs::PointCloud2::ConstPtr& m) { ++cloudsPerStamp[ns(m->header.stamp)]; });
+  ros::Subscriber tfSub =
+      nh.subscribe<tf2_msgs::TFMessage>("/tf", 1000, [&](const tf2_msgs::TFMessage::ConstPtr& m) {
+        for (const auto& t : m->transforms) {
+          if (t.child_frame_id == "base") {
+            robotX = t.transform.translation.x;
+            robotY = t.transform.translation.y;
+          }
+        }
+      });
+
+  const std::size_t kUpdates = 12;
+  ASSERT_TRUE(spinUntil([&] { return terrains.size() >= kUpdates && regionArrays > 0; }))
+      << "received " << terrains.size() << " terrain updates";
+  // Clouds arrive in order: one stamped past the last terrain means all before it are counted.
+  const std::int64_t lastTerrain = ns(terrains.back()->header.stamp);
+  ASSERT_TRUE(spinUntil([&] { return cloudsPerStamp.rbegin()->first > lastTerrain; }));
+  for (std::size_t k = 1; k < terrains.size(); ++k) {
+    EXPECT_EQ(ns(terrains[k]->header.stamp) - ns(terrains[k - 1]->header.stamp), kScanNs)
+        << "update " << k;
+  }
+  for (const auto& terrain : terrains) {
+    // cloud_count = every cloud this test saw up to the terrain's stamp (both saw all from the
+    // first scan on: the sim started only once both had subscribed).
+    std::uint32_t expected = 0;
+    for (const auto& [stamp, count] : cloudsPerStamp) {
+      expected += stamp <= ns(terrain->header.stamp) ? static_cast<std::uint32_t>(count) : 0U;
+    }
+    EXPECT_EQ(terrain->cloud_count, expected) << "terrain at " << terrain->header.stamp;
+    EXPECT_EQ(terrain->header.frame_id, "odom");
+  }
+
+  const auto& last = terrains.back();
+  const pmpc::perception::TerrainModelPtr model = pmpc::ros_layer::fromTerrainMessage(*last);
+  ASSERT_FALSE(model->regions.empty());
+  // The largest region is the ground plane z = 0 (flat scene).
+  const auto ground =
+      std::max_element(model->regions.begin(), model->regions.end(),
+                       [](const auto& a, const auto& b) { return a.cellCount < b.cellCount; });
+  EXPECT_GT(ground->normal.z(), 0.999);
+  EXPECT_NEAR(ground->heightAt(robotX + 1.0, robotY), 0.0, 0.02);
+
+  // The rviz point cloud holds exactly the cells with data of the terrain of the same stamp.
+  std::size_t compared = 0;
+  for (const auto& terrain : terrains) {
+    const auto cloud = elevationPoints.find(ns(terrain->header.stamp));
+    if (cloud == elevationPoints.end()) {
+      continue;
+    }
+    const auto withData = std::count_if(terrain->elevation.begin(), terrain->elevation.end(),
+                                        [](float h) { return std::isfinite(h); });
+    EXPECT_EQ(cloud->second, static_cast<std::uint32_t>(withData));
+    ++compared;
+  }
+  EXPECT_GT(compared, 0U);
+}
+
+// ----------------------------------------------------------------------- record + replay
+
+// First half of the round trip (record_run.test): flat.launch record:=true runs until perception
+// has published enough terrain; rostest's shutdown then closes the bag.
+TEST(RecordRun, RecordsTerrainUpdates) {
+  ros::NodeHandle nh;
+  std::size_t updates = 0;
+  ros::Subscriber sub = nh.subscribe<perceptive_mpc::SegmentedTerrain>(
+      "terrain", 100, [&](const perceptive_mpc::SegmentedTerrain::ConstPtr&) { ++updates; });
+  ASSERT_TRUE(spinUntil([&] { return updates >= 15; }));
+}
+
+// Second half (replay_roundtrip.test): replay.launch plays the bag (paused until this test is
+// connected) through a fresh perception_node; every terrain message in the bag must come out
+// again, byte for byte, with the same stamp.
+TEST(ReplayRoundTrip, ReplayedTerrainEqualsRecorded) {
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  std::string bagPath;
+  ASSERT_TRUE(pnh.getParam("bag", bagPath));
+  std::map<std::int64_t, perceptive_mpc::SegmentedTerrain> recorded;
+  std::int64_t lastCloud = -1;
+  {
+    rosbag::Bag bag(bagPath, rosbag::bagmode::Read);
+    rosbag::View view(bag,
+                      rosbag::TopicQuery(std::vector<std::string>{"/terrain", "/depth/points"}));
+    for (const rosbag::MessageInstance& m : view) {
+      if (const auto cloud = m.instantiate<sensor_msgs::PointCloud2>()) {
+        lastCloud = std::max(lastCloud, ns(cloud->header.stamp));
+      } else if (const auto terrain = m.instantiate<perceptive_mpc::SegmentedTerrain>()) {
+        recorded[ns(terrain->header.stamp)] = *terrain;
+      }
+    }
+  }
+  // An update is triggered by the next scan: only terrain older than the bag's last scan can be
+  // reproduced from the bag (the recorder may have stopped between the two).
+  recorded.erase(recorded.lower_bound(lastCloud), recorded.end());
+  ASSERT_GE(recorded.size(), 10U) << bagPath << " holds too few terrain messages";
+
+  std::map<std::int64_t, perceptive_mpc::SegmentedTerrain> replayed;
+  ros::Subscriber sub = nh.subscribe<perceptive_mpc::SegmentedTerrain>(
+      "terrain", 1000, [&](const perceptive_mpc::SegmentedTerrain::ConstPtr& m) {
+        replayed[ns(m->header.stamp)] = *m;
+      });
+  ASSERT_TRUE(spinUntil([&] { return sub.getNumPublishers() > 0; })) << "no perception_node";
+  ros::ServiceClient resume = nh.serviceClient<std_srvs::SetBool>("play/pause_playback");
+  ASSERT_TRUE(resume.waitForExistence(ros::Duration(kWallGuardSeconds)));
+  std_srvs::SetBool unpause;
+  unpause.request.data = false;
+  ASSERT_TRUE(resume.call(unpause));
+
+  const std::int64_t lastRecorded = recorded.rbegin()->first;
+  ASSERT_TRUE(spinUntil([&] {
+    return !replayed.empty() && replayed.rbegin()->first >= lastRecorded;
+  })) << "replay stopped at "
+      << (replayed.empty() ? 0.0 : replayed.rbegin()->first * 1e-9)
+      << " s, the bag's terrain runs to " << lastRecorded * 1e-9 << " s";
+  std::size_t compared = 0;
+  for (const auto& [stamp, original] : recorded) {
+    const auto again = replayed.find(stamp);
+    ASSERT_NE(again, replayed.end()) << "no replayed terrain at " << stamp * 1e-9 << " s";
+    EXPECT_EQ(again->second.cloud_count, original.cloud_count) << "at " << stamp * 1e-9 << " s";
+    EXPECT_EQ(again->second.regions.size(), original.regions.size()) << "at " << stamp * 1e-9;
+    EXPECT_TRUE(serialize(again->second) == serialize(original))
+        << "replayed terrain at " << stamp * 1e-9
+        << " s differs from the recorded one: " << firstDifference(again->second, original);
+    ++compared;
+  }
+  EXPECT_EQ(compared, recorded.size());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "pmpc_rostest");
+  ros::NodeHandle nh;  // keeps the node alive for the whole run
+  return RUN_ALL_TESTS();
+}
