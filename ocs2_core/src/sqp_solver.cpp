@@ -323,7 +323,8 @@ SqpResult SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
     // 1-4: discretization, LQ approximation, projection (parallel over nodes).
     auto start = std::chrono::steady_clock::now();
     pool_.parallelFor(N + 1, [&](int k, int worker) { approximateNode(k, worker); });
-    const vector_t initialDefect = x0 - x_[0];
+    initialDefect_ = x0 - x_[0];
+    const vector_t& initialDefect = initialDefect_;
     const MeritPoint current = sumMerit(initialDefect);
     metrics.cost = current.cost;
     metrics.theta = current.theta;
@@ -359,7 +360,16 @@ SqpResult SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
 
     // 5-6: QP and back substitution.
     start = std::chrono::steady_clock::now();
-    const OcpQpDims dims = qp_.dims();
+    // QP sizes of this iteration (in place: no allocation once the grid size is stable).
+    OcpQpDims& dims = qpDims_;
+    dims.nx.resize(N + 1);
+    dims.nu.resize(N + 1);
+    dims.nc.resize(N + 1);
+    for (int k = 0; k <= N; ++k) {
+      dims.nx[k] = static_cast<int>(qp_.stages[k].Q.rows());
+      dims.nu[k] = static_cast<int>(qp_.stages[k].R.rows());
+      dims.nc[k] = static_cast<int>(qp_.stages[k].c.size());
+    }
     bool hasRows = false;
     for (int k = 0; k <= N; ++k) {
       hasRows = hasRows || dims.nc[k] > 0;
@@ -418,7 +428,8 @@ SqpResult SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
       }
       pool_.parallelFor(N + 1,
                         [&](int k, int worker) { evaluateNode(k, worker, xTrial_, uTrial_); });
-      return sumMerit(x0 - xTrial_[0]);
+      trialDefect_ = x0 - xTrial_[0];
+      return sumMerit(trialDefect_);
     };
     LineSearchResult ls;
     if (metrics.stepNorm < settings_.stepTolerance) {

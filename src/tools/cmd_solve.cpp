@@ -1,5 +1,7 @@
 // `pmpc solve`: runs a solver of ocs2_core on a textbook problem and reports the solution quality.
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "cli/arg_parser.h"
@@ -83,6 +85,8 @@ int runSolve(const std::vector<std::string>& args) {
   out["max_dynamics_violation"] = maxDynamics;
   out["max_equality_violation"] = maxEquality;
   out["min_soft_constraint"] = std::isfinite(minSoft) ? minSoft : 0.0;
+  out["max_constraint_violation"] =
+      std::max(maxEquality, std::isfinite(minSoft) ? std::max(0.0, -minSoft) : 0.0);
   out["wall_ms"] = wallMs;
   out["lq_ms"] = result.timing.lqMs;
   out["qp_ms"] = result.timing.qpMs;

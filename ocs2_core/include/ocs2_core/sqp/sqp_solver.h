@@ -129,6 +129,8 @@ class SqpSolver {
   };
   std::vector<WorkerScratch> scratch_;
   OcpQp qp_;
+  OcpQpDims qpDims_;
+  vector_t initialDefect_, trialDefect_;
   OcpQpSolution qpSolution_;
   RiccatiSolver riccati_;
   InteriorPointSolver interiorPoint_;
