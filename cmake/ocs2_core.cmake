@@ -24,12 +24,14 @@ find_path(OCS2_UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse)
 find_library(OCS2_UMFPACK_LIBRARY umfpack)
 file(GLOB OCS2_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/ocs2_core/*.cpp)
 pmpc_add_gtest(test_ocs2_core
-  SOURCES ${OCS2_CORE_TEST_SOURCES}
-  LIBS ocs2_core ${OCS2_UMFPACK_LIBRARY})
+  SOURCES ${OCS2_CORE_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/src/tools/sqp_config.cpp
+  LIBS ocs2_core pmpc_config ${OCS2_UMFPACK_LIBRARY})
 if(TARGET test_ocs2_core)
   target_include_directories(test_ocs2_core SYSTEM PRIVATE ${OCS2_UMFPACK_INCLUDE_DIR})
+  target_include_directories(test_ocs2_core PRIVATE ${PROJECT_SOURCE_DIR}/src/tools)
 endif()
 
 list(APPEND PMPC_CLI_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_qp.cpp
-                             ${PROJECT_SOURCE_DIR}/src/tools/cmd_solve.cpp)
+                             ${PROJECT_SOURCE_DIR}/src/tools/cmd_solve.cpp
+                             ${PROJECT_SOURCE_DIR}/src/tools/sqp_config.cpp)
 list(APPEND PMPC_CLI_LIBRARIES ocs2_core)

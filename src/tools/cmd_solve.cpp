@@ -9,6 +9,7 @@
 #include "cli/timing.h"
 #include "ocs2_core/examples/textbook_problems.h"
 #include "ocs2_core/sqp/sqp_solver.h"
+#include "sqp_config.h"
 
 namespace {
 
@@ -23,6 +24,9 @@ int runSolve(const std::vector<std::string>& args) {
   parser.addInt("iterations", 100, "", "maximum SQP iterations (1 = one real-time iteration)");
   parser.addInt("threads", 1, "", "threads of the LQ approximation");
   parser.addString("integrator", "rk2", "discretization: euler, rk2 or rk4");
+  parser.addString("config", "",
+                   "SQP settings file (schema of config/sqp.yaml); its dt and horizon are "
+                   "ignored (each problem has its own); empty: thesis defaults");
   parser.addDouble("theta-max", 1e-2, "", "filter line search theta_max (Algorithm 4)");
   parser.addFlag("verbose", "print the metrics of every iteration on stderr");
   if (!parser.parse(args)) {
@@ -41,14 +45,27 @@ int runSolve(const std::vector<std::string>& args) {
     throw pmpc::cli::UsageError(std::string("--problem: ") + e.what());
   }
   ocs2::SqpSettings settings;
+  if (!parser.getString("config").empty()) {
+    settings = pmpc::tools::loadSqpConfig(parser.getString("config")).sqp;
+  }
   settings.dt = tp.dt;
-  settings.maxIterations = parser.getInt("iterations");
-  settings.numThreads = parser.getInt("threads");
-  settings.lineSearch.thetaMax = parser.getDouble("theta-max");
-  try {
-    settings.integrator = ocs2::integratorFromString(parser.getString("integrator"));
-  } catch (const std::invalid_argument& e) {
-    throw pmpc::cli::UsageError(std::string("--integrator: ") + e.what());
+  // Explicit flags win over the config file; without a file the flag defaults apply.
+  const bool useFlag = parser.getString("config").empty();
+  if (useFlag || parser.given("iterations")) {
+    settings.maxIterations = parser.getInt("iterations");
+  }
+  if (useFlag || parser.given("threads")) {
+    settings.numThreads = parser.getInt("threads");
+  }
+  if (useFlag || parser.given("theta-max")) {
+    settings.lineSearch.thetaMax = parser.getDouble("theta-max");
+  }
+  if (useFlag || parser.given("integrator")) {
+    try {
+      settings.integrator = ocs2::integratorFromString(parser.getString("integrator"));
+    } catch (const std::invalid_argument& e) {
+      throw pmpc::cli::UsageError(std::string("--integrator: ") + e.what());
+    }
   }
   ocs2::SqpSolver solver(tp.problem, settings);
   if (!tp.initialGuess.empty()) {
