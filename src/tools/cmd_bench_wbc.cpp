@@ -25,6 +25,9 @@ int runBenchWbc(const std::vector<std::string>& args) {
       "and the QP iteration count.");
   parser.addString("mode", "", "weighted | hierarchical (default: config/wbc.yaml 'resolution')");
   parser.addString("config", "", "WBC config file (default: config/wbc.yaml)");
+  parser.addDouble("lateral-acceleration", 0.0, "m/s^2",
+                   "extra lateral torso acceleration demand (about 5 m/s^2 and more make the "
+                   "friction pyramid active)");
   parser.addInt("repeats", 5000, "", "timed ticks");
   parser.addInt("warmup", 200, "", "untimed ticks before timing");
   if (!parser.parse(args)) {
@@ -62,7 +65,7 @@ int runBenchWbc(const std::vector<std::string>& args) {
   reference.jointPositions = q.tail<12>();
   const double weight = 0.5 * robot.totalMass() * 9.81;
   reference.contactForces << 0.0, 0.0, weight, 0, 0, 0, 0, 0, 0, 0.0, 0.0, weight;
-  reference.torsoAcceleration << 0.2, 0.0, 0.0, 0.0, 0.0, 0.1;
+  reference.torsoAcceleration << 0.2, parser.getDouble("lateral-acceleration"), 0.0, 0.0, 0.0, 0.1;
   const wbc::Vector18d q0 = q;
   long tick = 0;
   long failures = 0;
@@ -99,6 +102,7 @@ int runBenchWbc(const std::vector<std::string>& args) {
   result["assembly"] = cli::toJson(assembly);
   result["qp_iterations_mean"] = meanIterations;
   result["relaxed_ticks"] = relaxed;
+  result["lateral_acceleration"] = parser.getDouble("lateral-acceleration");
   cli::printResult(result);
   return 0;
 }

@@ -1,0 +1,23 @@
+# pmpc_control: the 400 Hz runtime below the MPC (thesis ch. 6.6): feedback-policy execution,
+# event-based contact handling (6.6.1), generalized-momentum contact observer.
+if(TARGET ocs2_core AND TARGET pmpc_wbc)
+  pmpc_add_library(pmpc_control
+    SOURCES
+      src/control/policy_executor.cpp
+      src/control/contact_events.cpp
+      src/control/momentum_observer.cpp
+      src/control/kinematic_state_estimator.cpp
+      src/control/wbc_reference_builder.cpp
+    PUBLIC_LIBS ocs2_core pmpc_wbc pmpc_model)
+
+  pmpc_add_gtest(test_control
+    SOURCES test/control/test_policy_executor.cpp test/control/test_contact_events.cpp
+            test/control/test_wbc_reference_builder.cpp
+    LIBS pmpc_control)
+  # Simulator-data tests (tests may link pmpc_sim; the library does not).
+  if(TARGET pmpc_sim)
+    pmpc_add_gtest(test_control_sim
+      SOURCES test/control/test_momentum_observer.cpp test/control/test_kinematic_state_estimator.cpp
+      LIBS pmpc_control pmpc_sim pmpc_model)
+  endif()
+endif()

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <array>
+
+#include "perceptive_mpc/model/torso_dynamics.h"
+#include "pmpc_wbc/wbc_reference.h"
+
+namespace pmpc::control {
+
+/// What the executed policy commands at one tick, in robot terms (after u = u* + K dx and the
+/// loopshaping filter outputs lambda = C s + D nu, qd_j = C s + D nu of eq. (6.9)).
+struct ExecutedMotion {
+  std::array<bool, 4> contacts{{true, true, true, true}};  ///< after the contact events
+  wbc::Vector12d contactForces = wbc::Vector12d::Zero();   ///< world axes [N]
+  wbc::Vector12d plannedJointPositions = wbc::Vector12d::Zero();
+  wbc::Vector12d jointVelocities = wbc::Vector12d::Zero();  ///< executed qd_j [rad/s]
+  /// Feed-forward qdd_j: numerical derivative of the planned joint velocities (thesis 6.6).
+  wbc::Vector12d jointAccelerations = wbc::Vector12d::Zero();
+};
+
+/// WBC reference of thesis 6.6: torso acceleration from eq. (6.8) at the measured state with
+/// the executed contact forces (forces of feet not in contact removed) and the disturbance
+/// estimate, joint references and feed-forward from the plan.
+wbc::WbcReference makeWbcReference(const model::TorsoModel& torso, const wbc::Vector18d& q,
+                                   const wbc::Vector18d& v, const ExecutedMotion& motion,
+                                   const wbc::Vector18d& disturbance);
+
+/// (qd*(t + dt) - qd*(t)) / dt, the feed-forward joint acceleration.
+wbc::Vector12d jointAccelerationFeedForward(const wbc::Vector12d& velocityNow,
+                                            const wbc::Vector12d& velocityNext, double dt);
+
+/// Stance-hold fallback (no or stale policy): all four feet in contact, nominal joint angles,
+/// weight split equally, zero torso acceleration.
+wbc::WbcReference stanceHoldReference(const wbc::Vector12d& nominalJointAngles, double totalMass,
+                                      double gravity);
+
+}  // namespace pmpc::control
