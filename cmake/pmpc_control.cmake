@@ -18,6 +18,7 @@ if(TARGET ocs2_core AND TARGET pmpc_wbc)
   if(TARGET pmpc_sim)
     pmpc_add_gtest(test_control_sim
       SOURCES test/control/test_momentum_observer.cpp test/control/test_kinematic_state_estimator.cpp
+              test/control/test_wbc_stance_in_simulation.cpp
       LIBS pmpc_control pmpc_sim pmpc_model)
   endif()
 endif()

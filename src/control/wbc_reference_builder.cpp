@@ -2,6 +2,10 @@
 
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+
+#include "perceptive_mpc/model/euler_zyx.h"
+
 namespace pmpc::control {
 
 wbc::WbcReference makeWbcReference(const model::TorsoModel& torso, const wbc::Vector18d& q,
@@ -33,12 +37,23 @@ wbc::Vector12d jointAccelerationFeedForward(const wbc::Vector12d& velocityNow,
 }
 
 wbc::WbcReference stanceHoldReference(const wbc::Vector12d& nominalJointAngles, double totalMass,
-                                      double gravity) {
+                                      double gravity, const wbc::Vector18d& q,
+                                      const wbc::Vector18d& v,
+                                      const Eigen::Matrix<double, 6, 1>& holdBasePose,
+                                      const StanceHoldGains& gains) {
   wbc::WbcReference reference;
   reference.jointPositions = nominalJointAngles;
   for (int i = 0; i < 4; ++i) {
     reference.contactForces[3 * i + 2] = 0.25 * totalMass * gravity;
   }
+  const Eigen::Matrix3d rotation = model::rotationFromEulerZyx(q.segment<3>(3));
+  const Eigen::Matrix3d holdRotation = model::rotationFromEulerZyx(holdBasePose.tail<3>());
+  const Eigen::AngleAxisd error(rotation.transpose() * holdRotation);
+  reference.torsoAcceleration.head<3>() =
+      gains.kp * (rotation.transpose() * (holdBasePose.head<3>() - q.head<3>())) -
+      gains.kd * v.head<3>();
+  reference.torsoAcceleration.tail<3>() =
+      gains.kp * error.angle() * error.axis() - gains.kd * v.segment<3>(3);
   return reference;
 }
 

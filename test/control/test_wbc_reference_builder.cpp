@@ -63,11 +63,20 @@ TEST(WbcReferenceBuilder, FeedForwardAndStanceHold) {
   EXPECT_LT((jointAccelerationFeedForward(a, b, 0.01) - wbc::Vector12d::Constant(50.0)).norm(),
             1e-9);
   EXPECT_THROW(jointAccelerationFeedForward(a, b, 0.0), std::invalid_argument);
-  const wbc::WbcReference hold = stanceHoldReference(wbc::Vector12d::Zero(), 52.0, 9.81);
+  wbc::Vector18d q = wbc::Vector18d::Zero();
+  const wbc::Vector18d v = wbc::Vector18d::Zero();
+  Eigen::Matrix<double, 6, 1> hold = Eigen::Matrix<double, 6, 1>::Zero();
+  hold[2] = 0.1;   // 10 cm higher
+  hold[5] = 0.05;  // rolled by 0.05 rad
+  const wbc::WbcReference reference =
+      stanceHoldReference(wbc::Vector12d::Zero(), 52.0, 9.81, q, v, hold, {100.0, 20.0});
   for (int i = 0; i < 4; ++i) {
-    EXPECT_TRUE(hold.contact[static_cast<size_t>(i)]);
-    EXPECT_DOUBLE_EQ(hold.contactForces[3 * i + 2], 0.25 * 52.0 * 9.81);
+    EXPECT_TRUE(reference.contact[static_cast<size_t>(i)]);
+    EXPECT_DOUBLE_EQ(reference.contactForces[3 * i + 2], 0.25 * 52.0 * 9.81);
   }
+  wbc::Vector6d expected;
+  expected << 0.0, 0.0, 10.0, 5.0, 0.0, 0.0;  // up and roll back (about base x)
+  EXPECT_LT((reference.torsoAcceleration - expected).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 }  // namespace

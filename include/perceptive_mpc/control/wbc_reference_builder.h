@@ -30,8 +30,17 @@ wbc::Vector12d jointAccelerationFeedForward(const wbc::Vector12d& velocityNow,
                                             const wbc::Vector12d& velocityNext, double dt);
 
 /// Stance-hold fallback (no or stale policy): all four feet in contact, nominal joint angles,
-/// weight split equally, zero torso acceleration.
+/// weight split equally, and a torso acceleration PD towards the held base pose
+/// (holdBasePose = q[0..5] when the fallback started):
+///   a_lin = R^T kp (p_hold - p) - kd v_lin,  a_ang = kp log(R^T R_hold) - kd omega (base frame).
+struct StanceHoldGains {
+  double kp = 100.0;  ///< [1/s^2]
+  double kd = 20.0;   ///< [1/s]
+};
 wbc::WbcReference stanceHoldReference(const wbc::Vector12d& nominalJointAngles, double totalMass,
-                                      double gravity);
+                                      double gravity, const wbc::Vector18d& q,
+                                      const wbc::Vector18d& v,
+                                      const Eigen::Matrix<double, 6, 1>& holdBasePose,
+                                      const StanceHoldGains& gains = {});
 
 }  // namespace pmpc::control
