@@ -3,8 +3,10 @@
 #include <stdexcept>
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 
 #include "perceptive_mpc/model/euler_zyx.h"
+#include "perceptive_mpc/model/kinematics.h"
 
 namespace pmpc::control {
 
@@ -26,6 +28,26 @@ wbc::WbcReference makeWbcReference(const model::TorsoModel& torso, const wbc::Ve
   reference.torsoAcceleration =
       model::torsoAcceleration(torso, q, v, reference.contactForces, disturbance.head<6>());
   return reference;
+}
+
+void applyRegainMotion(const model::Model& model, const model::Data& data, int footFrame, int leg,
+                       const wbc::Vector18d& q, const wbc::Vector18d& v, double downwardSpeed,
+                       wbc::WbcReference& reference) {
+  if (leg < 0 || leg > 3) {
+    throw std::invalid_argument("applyRegainMotion: leg must be 0..3");
+  }
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(6, model.nv());
+  model::frameJacobian(model, data, footFrame, jacobian);
+  const int column = 6 + 3 * leg;
+  const Eigen::Matrix3d legJacobian = jacobian.block<3, 3>(0, column);
+  const Eigen::Vector3d target =
+      Eigen::Vector3d(0.0, 0.0, -downwardSpeed) - jacobian.topLeftCorner<3, 6>() * v.head<6>();
+  const auto l = static_cast<size_t>(leg);
+  reference.contact[l] = false;
+  reference.contactForces.segment<3>(3 * leg).setZero();
+  reference.jointPositions.segment<3>(3 * leg) = q.segment<3>(column);
+  reference.jointVelocities.segment<3>(3 * leg) = legJacobian.partialPivLu().solve(target);
+  reference.jointAccelerations.segment<3>(3 * leg).setZero();
 }
 
 wbc::Vector12d jointAccelerationFeedForward(const wbc::Vector12d& velocityNow,

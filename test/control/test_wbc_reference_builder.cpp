@@ -58,6 +58,33 @@ TEST(WbcReferenceBuilder, TorsoAccelerationMatchesFullModel) {
   }
 }
 
+TEST(WbcReferenceBuilder, RegainMotionMovesTheFootStraightDown) {
+  const model::RobotDescription description = model::loadRobotDescription();
+  const model::Model robot = model::buildRobotModel(description);
+  model::Data data(robot);
+  std::mt19937 engine(9);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  wbc::Vector18d q = description.nominalConfiguration();
+  wbc::Vector18d v;
+  for (int i = 0; i < 18; ++i) {
+    q[i] += 0.1 * normal(engine);
+    v[i] = 0.3 * normal(engine);
+  }
+  const Eigen::VectorXd qd = q;
+  model::forwardKinematics(robot, data, qd);
+  wbc::WbcReference reference;
+  const int leg = 2;
+  const int frame = robot.frameIndex(description.footFrames[leg]);
+  applyRegainMotion(robot, data, frame, leg, q, v, 0.4, reference);
+  EXPECT_FALSE(reference.contact[leg]);
+  // Independent check: the foot velocity (model::frameVelocity) with the commanded joint rates.
+  Eigen::VectorXd commanded = v;
+  commanded.segment<3>(6 + 3 * leg) = reference.jointVelocities.segment<3>(3 * leg);
+  model::forwardKinematics(robot, data, qd, commanded);
+  const Eigen::Vector3d footVelocity = model::frameVelocity(robot, data, frame).head<3>();
+  EXPECT_LT((footVelocity - Eigen::Vector3d(0.0, 0.0, -0.4)).norm(), 1e-9);
+}
+
 TEST(WbcReferenceBuilder, FeedForwardAndStanceHold) {
   wbc::Vector12d a = wbc::Vector12d::Constant(1.0), b = wbc::Vector12d::Constant(1.5);
   EXPECT_LT((jointAccelerationFeedForward(a, b, 0.01) - wbc::Vector12d::Constant(50.0)).norm(),

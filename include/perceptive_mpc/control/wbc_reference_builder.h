@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "perceptive_mpc/model/data.h"
+#include "perceptive_mpc/model/model.h"
 #include "perceptive_mpc/model/torso_dynamics.h"
 #include "pmpc_wbc/wbc_reference.h"
 
@@ -24,6 +26,14 @@ struct ExecutedMotion {
 wbc::WbcReference makeWbcReference(const model::TorsoModel& torso, const wbc::Vector18d& q,
                                    const wbc::Vector18d& v, const ExecutedMotion& motion,
                                    const wbc::Vector18d& disturbance);
+
+/// Regaining motion of thesis 6.6.1 for a foot that planned contact but measured none: the leg
+/// is treated as swinging (no force), holds its current joint angles and tracks the joint
+/// velocities that move the foot straight down at `downwardSpeed` [m/s] (world) given the
+/// measured base twist: J_leg qd = (0, 0, -speed) - J_base v_base. After forwardKinematics(q).
+void applyRegainMotion(const model::Model& model, const model::Data& data, int footFrame, int leg,
+                       const wbc::Vector18d& q, const wbc::Vector18d& v, double downwardSpeed,
+                       wbc::WbcReference& reference);
 
 /// (qd*(t + dt) - qd*(t)) / dt, the feed-forward joint acceleration.
 wbc::Vector12d jointAccelerationFeedForward(const wbc::Vector12d& velocityNow,
