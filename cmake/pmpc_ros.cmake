@@ -67,8 +67,24 @@ if(CATKIN_ENABLE_TESTING)
               DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES})
   add_rostest(${CMAKE_CURRENT_BINARY_DIR}/rostest/replay_roundtrip.test
               DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES})
-  set_tests_properties(_ctest_${PROJECT_NAME}_rostest_rostest_record_run.test
-                       PROPERTIES FIXTURES_SETUP pmpc_rosbag)
-  set_tests_properties(_ctest_${PROJECT_NAME}_rostest_rostest_replay_roundtrip.test
-                       PROPERTIES FIXTURES_REQUIRED pmpc_rosbag)
+  # add_rostest names a test after its path with the SOURCE dir stripped first, then the binary
+  # dir: colcon's build/ lies inside the source tree, a plain cmake build dir may not.
+  function(pmpc_rostest_ctest_name out file)
+    string(FIND "${file}" "${PROJECT_SOURCE_DIR}/" at)
+    if(at EQUAL 0)
+      string(LENGTH "${PROJECT_SOURCE_DIR}/" prefix)
+    else()
+      string(LENGTH "${PROJECT_BINARY_DIR}/" prefix)
+    endif()
+    string(SUBSTRING "${file}" ${prefix} -1 relative)
+    string(REPLACE "/" "_" relative "${relative}")
+    set(${out} "_ctest_${PROJECT_NAME}_rostest_${relative}" PARENT_SCOPE)
+  endfunction()
+  pmpc_rostest_ctest_name(PMPC_RECORD_TEST ${CMAKE_CURRENT_BINARY_DIR}/rostest/record_run.test)
+  pmpc_rostest_ctest_name(PMPC_REPLAY_TEST ${CMAKE_CURRENT_BINARY_DIR}/rostest/replay_roundtrip.test)
+  set_tests_properties(${PMPC_RECORD_TEST} PROPERTIES FIXTURES_SETUP pmpc_rosbag)
+  set_tests_properties(${PMPC_REPLAY_TEST} PROPERTIES FIXTURES_REQUIRED pmpc_rosbag)
 endif()
+
+# roslaunch from the install space: launch files, rviz config and the YAML files they point at.
+install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

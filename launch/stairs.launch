@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<!-- ANYmal C on stairs (pmpc_sim defaults: 18.5 cm rise, 24 cm run, up and down):
+     sim + perception (+ rviz, + rosbag). Until controller_node exists the robot stands on the
+     ground before the first step on sim_node's joint-PD fallback.
+       roslaunch perceptive_mpc stairs.launch rviz:=true record:=true -->
+<launch>
+  <arg name="scenario" default="stairs" doc="terrain of the sim: stairs | stepping_stones | gaps | box | obstacle_course | flat"/>
+  <arg name="seed" default="0"/>
+  <arg name="rviz" default="false"/>
+  <arg name="record" default="false"/>
+  <arg name="bag" default="$(env HOME)/.ros/perceptive_mpc_$(arg scenario)_$(arg seed).bag"/>
+  <arg name="mode" default="realtime"/>
+  <arg name="duration" default="0"/>
+  <include file="$(find perceptive_mpc)/launch/pmpc_world.launch">
+    <arg name="terrain" value="$(arg scenario)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="bag" value="$(arg bag)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="duration" value="$(arg duration)"/>
+  </include>
+</launch>
