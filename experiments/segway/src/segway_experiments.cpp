@@ -101,13 +101,15 @@ ClosedLoopResult runClosedLoop(const SegwayClf& clf, const ControllerSpec& contr
   result.averageInputNorm =
       result.input.empty() ? 0.0 : sum / static_cast<double>(result.input.size());
   if (result.failure.empty()) {
-    const Vector4& xf = result.state.back();
-    const double pitchError = std::abs(xf[1] - settings.thetaDesired);
-    if (pitchError > settings.pitchTolerance || std::abs(xf[3]) > settings.rateTolerance) {
+    // Stabilized = V decayed at least at the CLF's guaranteed exponential rate gamma over the run
+    // (the CLF-QP's certificate, up to the zero-order hold).
+    const double v0 = clf.value(settings.initialState, settings.thetaDesired);
+    const double vEnd = clf.value(result.state.back(), settings.thetaDesired);
+    const double bound = v0 * std::exp(-clf.gamma() * settings.duration) * settings.rateMargin;
+    if (vEnd > bound) {
       std::ostringstream msg;
-      msg << "not stabilized at t = " << settings.duration
-          << " s: |theta - theta_d| = " << pitchError << " rad, |theta_dot| = " << std::abs(xf[3])
-          << " rad/s";
+      msg << "not stabilized at the CLF rate: V(T) = " << vEnd << " > " << bound
+          << " (theta(T) - theta_d = " << result.state.back()[1] - settings.thetaDesired << " rad)";
       result.failure = msg.str();
     }
   }

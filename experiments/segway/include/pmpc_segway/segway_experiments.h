@@ -28,9 +28,9 @@ struct ClosedLoopSettings {
   double controlPeriod = 0.01;  ///< zero-order hold [s]
   int substeps = 10;            ///< RK4 steps per control period (simulation)
   int sqpIterationsPerStep = 1;
-  /// Stabilized at the end: |theta - theta_d| <= pitchTolerance and |theta_dot| <= rateTolerance.
-  double pitchTolerance = 0.02;
-  double rateTolerance = 0.1;
+  /// Stabilized: V(x(T)) <= rateMargin * V(x(0)) exp(-gamma T), the decay the CLF guarantees
+  /// (Table 4.1's "failure to stabilize" otherwise, or a fall / QP failure).
+  double rateMargin = 1.05;
 };
 
 struct ClosedLoopResult {
