@@ -219,6 +219,8 @@ int runReproduceSegway(const std::vector<std::string>& args) {
      << convTable.str() << "\nPer-iteration data: fig_4_5_convergence.csv (fig_4_5.png).\n\n";
   md << "## Computation time per control step (N = 30, this machine)\n\n" << timingTable.str();
   md.close();
+  tableCsv.close();  // flushed before the plotting script reads them
+  convCsv.close();
 
   if (!parser.getFlag("no-plots")) {
     const std::string script = std::string(pmpc::paths::kSourceDir) + "/scripts/plot_segway.py";
