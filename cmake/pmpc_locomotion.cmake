@@ -10,6 +10,12 @@ file(GLOB PMPC_LOCOMOTION_TEST_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/test/locomotion/*.cpp)
 pmpc_add_gtest(test_locomotion
   SOURCES ${PMPC_LOCOMOTION_TEST_SOURCES}
-  LIBS pmpc_locomotion)
+  LIBS pmpc_locomotion pmpc_config)
 
-# cmd_plan.cpp / cmd_bench_mpc.cpp are written but not yet compiled: added once they build.
+# `pmpc plan` takes its terrain from the simulator's scene generators (one truth for both), so
+# both locomotion commands are only built when pmpc_sim is.
+if(TARGET pmpc_sim)
+  list(APPEND PMPC_CLI_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_plan.cpp
+                               ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_mpc.cpp)
+  list(APPEND PMPC_CLI_LIBRARIES pmpc_locomotion pmpc_sim)
+endif()

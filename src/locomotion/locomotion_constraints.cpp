@@ -70,11 +70,11 @@ void ContactEqualityConstraint::evaluate(const ocs2::StageInfo& info, const ocs2
   const model::Model& m = *robot_->model;
   KinematicsScratch& scratch = threadScratch(m);
   updateKinematics(m, x, u, scratch);
-  thread_local FrameKinematics fk;
   int row = 0;
   for (int l = 0; l < kNumLegs; ++l) {
     if (inContact(info.mode, l)) {
-      frameKinematics(m, robot_->footFrames[static_cast<std::size_t>(l)], scratch, fk);
+      const FrameKinematics& fk =
+          frameKinematics(m, robot_->footFrames[static_cast<std::size_t>(l)], scratch);
       out.f.segment<3>(row) = fk.velocity;
       if (derivatives) {
         out.dfdx.middleRows<3>(row) = fk.velocityByX;
@@ -87,7 +87,8 @@ void ContactEqualityConstraint::evaluate(const ocs2::StageInfo& info, const ocs2
         out.dfdu.block<3, 3>(row, S::kForces + 3 * l).setIdentity();
       row += 3;
       const FootReferences& feet = feetOf(references_, "ContactEqualityConstraint");
-      frameKinematics(m, robot_->footFrames[static_cast<std::size_t>(l)], scratch, fk);
+      const FrameKinematics& fk =
+          frameKinematics(m, robot_->footFrames[static_cast<std::size_t>(l)], scratch);
       const Eigen::Vector3d nrm = feet.normal(l, info.time);
       out.f[row] = nrm.dot(fk.velocity - feet.velocity(l, info.time) +
                            kp_ * (fk.position - feet.position(l, info.time)));
@@ -176,7 +177,6 @@ void FootholdConstraint::linearization(const ocs2::StageInfo& info, const ocs2::
   const model::Model& m = *robot_->model;
   KinematicsScratch& scratch = threadScratch(m);
   updateKinematics(m, x, u, scratch);
-  thread_local FrameKinematics fk;
   int row = 0;
   for (int l = 0; l < kNumLegs; ++l) {
     if (!inContact(info.mode, l))
@@ -185,9 +185,12 @@ void FootholdConstraint::linearization(const ocs2::StageInfo& info, const ocs2::
     const int k = static_cast<int>(phase.halfSpaceB.size());
     if (k == 0)
       continue;
-    frameKinematics(m, robot_->footFrames[static_cast<std::size_t>(l)], scratch, fk);
-    out.f.segment(row, k) = phase.halfSpaceA * fk.position + phase.halfSpaceB;
-    out.dfdx.middleRows(row, k) = phase.halfSpaceA * fk.positionByX;
+    const FrameKinematics& fk =
+        frameKinematics(m, robot_->footFrames[static_cast<std::size_t>(l)], scratch);
+    // noalias: no heap temporary for the dynamic-size products (no allocation per node).
+    out.f.segment(row, k).noalias() = phase.halfSpaceA * fk.position;
+    out.f.segment(row, k) += phase.halfSpaceB;
+    out.dfdx.middleRows(row, k).noalias() = phase.halfSpaceA * fk.positionByX;
     row += k;
   }
 }

@@ -93,13 +93,13 @@ void TrackingResidual::evaluate(const ocs2::StageInfo& info, const ocs2::vector_
   const model::Model& m = *robot_->model;
   KinematicsScratch& scratch = threadScratch(m);
   updateKinematics(m, x, u, scratch);
-  thread_local FrameKinematics fk;
   const int contacts = numContacts(info.mode);
   const double weightShare =
       contacts > 0 ? (feet ? feet->massTimesGravity : robot_->totalMass * 9.81) / contacts : 0.0;
   for (int l = 0; l < kNumLegs; ++l) {
     const int r = 12 + 15 * l;
-    frameKinematics(m, robot_->footFrames[static_cast<std::size_t>(l)], scratch, fk);
+    const FrameKinematics& fk =
+        frameKinematics(m, robot_->footFrames[static_cast<std::size_t>(l)], scratch);
     const Eigen::Vector3d pRef = feet ? feet->position(l, info.time) : fk.position;
     const Eigen::Vector3d vRef = feet ? feet->velocity(l, info.time) : Eigen::Vector3d::Zero();
     out.f.segment<3>(r) = x.segment<3>(S::kJoints + 3 * l) - xr.segment<3>(S::kJoints + 3 * l);

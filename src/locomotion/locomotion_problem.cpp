@@ -7,6 +7,7 @@
 #include "ocs2_core/cost/lqr_terminal_weight.h"
 #include "ocs2_core/cost/quadratic_cost.h"
 #include "perceptive_mpc/locomotion/locomotion_constraints.h"
+#include "perceptive_mpc/locomotion/torque_limit_constraint.h"
 
 namespace pmpc::locomotion {
 
@@ -26,26 +27,40 @@ class ShapedTerminalCost : public ocs2::TerminalCost {
  public:
   ShapedTerminalCost(Eigen::MatrixXd S, Eigen::VectorXd C) : S_(std::move(S)), C_(std::move(C)) {}
   double value(const ocs2::StageInfo& info, const ocs2::vector_t& x) const override {
-    const Eigen::VectorXd dx = x - reference(info);
-    return 0.5 * dx.dot(S_ * dx);
+    Scratch& s = scratch();
+    deviation(info, x, s);
+    s.gradient.noalias() = S_ * s.dx;
+    return 0.5 * s.dx.dot(s.gradient);
   }
   void addQuadraticApproximation(const ocs2::StageInfo& info, const ocs2::vector_t& x,
                                  ocs2::ScalarFunctionQuadraticApproximation& acc) const override {
-    const Eigen::VectorXd dx = x - reference(info);
-    const Eigen::VectorXd g = S_ * dx;
-    acc.f += 0.5 * dx.dot(g);
-    acc.dfdx += g;
+    Scratch& s = scratch();
+    deviation(info, x, s);
+    s.gradient.noalias() = S_ * s.dx;
+    acc.f += 0.5 * s.dx.dot(s.gradient);
+    acc.dfdx += s.gradient;
     acc.dfdxx += S_;
   }
 
  private:
-  Eigen::VectorXd reference(const ocs2::StageInfo& info) const {
-    Eigen::VectorXd r = Eigen::VectorXd::Zero(48);
+  struct Scratch {
+    Eigen::VectorXd dx = Eigen::VectorXd::Zero(48), gradient = Eigen::VectorXd::Zero(48),
+                    xr = Eigen::VectorXd::Zero(24), ur = Eigen::VectorXd::Zero(24);
+  };
+  static Scratch& scratch() {
+    thread_local Scratch s;  // terms are const and shared by the worker threads
+    return s;
+  }
+  /// dx = X - X_ref without allocating.
+  void deviation(const ocs2::StageInfo& info, const ocs2::vector_t& x, Scratch& s) const {
     if (info.targets && !info.targets->empty()) {
-      r.head<24>() = info.targets->stateAt(info.time);
-      r.tail<24>() = info.targets->inputAt(info.time).cwiseQuotient(C_);
+      info.targets->stateAt(info.time, s.xr);
+      info.targets->inputAt(info.time, s.ur);
+      s.dx.head<24>() = x.head<24>() - s.xr;
+      s.dx.tail<24>() = x.tail<24>() - s.ur.cwiseQuotient(C_);
+    } else {
+      s.dx = x;
     }
-    return r;
   }
   Eigen::MatrixXd S_;
   Eigen::VectorXd C_;
@@ -83,6 +98,18 @@ LocomotionProblem makeLocomotionProblem(std::shared_ptr<const LocomotionModel> r
   p.original->softInequalities.push_back(std::make_shared<ocs2::RelaxedBarrierCost>(
       std::make_shared<JointLimitConstraint>(robot), Eigen::VectorXd::Constant(1, settings.jointMu),
       Eigen::VectorXd::Constant(1, settings.jointDelta)));
+  if (settings.collisions) {
+    p.original->softInequalities.push_back(std::make_shared<ocs2::RelaxedBarrierCost>(
+        std::make_shared<CollisionConstraint>(robot, p.references, settings.collision),
+        Eigen::VectorXd::Constant(1, settings.collisionMu),
+        Eigen::VectorXd::Constant(1, settings.collisionDelta)));
+  }
+  if (settings.torqueLimits) {
+    p.original->softInequalities.push_back(std::make_shared<ocs2::RelaxedBarrierCost>(
+        std::make_shared<TorqueLimitConstraint>(robot, settings.torqueLimitScale),
+        Eigen::VectorXd::Constant(1, settings.torqueMu),
+        Eigen::VectorXd::Constant(1, settings.torqueDelta)));
+  }
 
   // (6.17): R from the tracking Hessian w.r.t. lambda and q_j_dot at the nominal stance.
   const Eigen::VectorXd x0 = nominalOriginalState(*robot), u0 = nominalOriginalInput(*robot);
@@ -130,15 +157,18 @@ LocomotionProblem makeLocomotionProblem(std::shared_ptr<const LocomotionModel> r
         const auto lqr = ocs2::lqrCostToGo(projectedDyn.dfdx, projectedDyn.dfdu, projected.dfdxx,
                                            projected.dfduu, projected.dfdux, settings.dt);
         p.terminalWeight = 0.5 * (lqr.S + lqr.S.transpose());
+        p.terminalWeightSource = "lqr";
         // Guard: the doubling can return an indefinite S when the projected model has
         // uncontrollable modes; keep only a p.s.d. result (see the issue 7 notes).
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(p.terminalWeight);
         if (!(es.eigenvalues().minCoeff() >= -1e-6 * es.eigenvalues().cwiseAbs().maxCoeff()) ||
             !(lqr.residual < 1e-3 * (1.0 + es.eigenvalues().cwiseAbs().maxCoeff()))) {
           p.terminalWeight = projected.dfdxx;
+          p.terminalWeightSource = "stage_fallback";
         }
       } catch (const std::exception&) {
         p.terminalWeight = projected.dfdxx;  // not stabilizable: fall back to the stage weight
+        p.terminalWeightSource = "stage_fallback";
       }
     }
   }

@@ -51,6 +51,7 @@ Eigen::Vector3d legInverseKinematics(const LocomotionModel& robot, int leg,
                                      const Eigen::Vector3d& initial) {
   const model::Model& m = *robot.model;
   KinematicsScratch& s = threadScratch(m);
+  s.invalidate();  // its Data is reused for the IK iterations below
   Eigen::VectorXd q = robot.description.nominalConfiguration();
   q.segment<3>(0) = basePos;
   q.segment<3>(3) = euler;
@@ -188,6 +189,7 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
 
   auto feet = std::make_shared<FootReferences>();
   feet->massTimesGravity = robot_->totalMass * 9.81;
+  feet->terrain = snapshot;
   const double scheduleEnd =
       std::max(tf, modes.eventTimes.empty() ? tf : modes.eventTimes.back()) + 0.5;
 
@@ -309,6 +311,8 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
         const Eigen::Vector3d q = p.liftoff + (p.touchdown - p.liftoff) * (i / 10.0);
         highest = std::max(highest, terrainHeight(terrain, fallback, q.x(), q.y()));
       }
+      if (terrain && !terrain->sdf.empty())
+        p.liftoffClearance = terrain->sdf.value(p.liftoff);
       p.swing =
           SwingTrajectory(p.start, p.end, p.liftoff, p.touchdown, highest + settings_.swingHeight,
                           settings_.liftoffSpeed, settings_.touchdownSpeed);

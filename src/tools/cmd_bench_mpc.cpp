@@ -1,57 +1,115 @@
 // `pmpc bench mpc`: one SQP iteration of the full 48-state problem (T = 1 s, dt = 0.015 s) on a
-// fixed warm-started snapshot (issue 7).
+// fixed warm-started snapshot (issue 7): trot at 0.5 m/s from the standing state at the start of
+// a terrain scene (ground-truth terrain model, regions and SDF).
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "cli/arg_parser.h"
 #include "cli/command_registry.h"
 #include "cli/timing.h"
+#include "perceptive_mpc/locomotion/foot_kinematics.h"
+#include "perceptive_mpc/locomotion/locomotion_config.h"
 #include "perceptive_mpc/locomotion/locomotion_problem.h"
+#include "perceptive_mpc/locomotion/terrain_from_height_field.h"
+#include "perceptive_mpc/pmpc_paths.h"
+#include "pmpc_perception/perception_params.h"
+#include "pmpc_sim/terrain_generators.h"
 
 namespace {
 
 using namespace pmpc::locomotion;
 
+double quantile(std::vector<double> v, double q) {
+  if (v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
 int runBenchMpc(const std::vector<std::string>& args) {
   pmpc::cli::ArgParser parser("bench mpc",
                               "Times one SQP iteration of the 48-state locomotion MPC on a fixed "
-                              "warm-started snapshot (trot at 0.5 m/s on flat ground).");
-  parser.addInt("threads", 2, "", "MPC threads");
+                              "warm-started snapshot (trot at 0.5 m/s from the scene's start).");
+  parser.addString("terrain", "flat", "flat|stepping_stones|box|stairs|gaps (scene generators)");
+  parser.addInt("seed", 1, "", "terrain seed");
+  parser.addInt("threads", 2, "", "MPC threads (overrides the config)");
+  parser.addString("config", "", "locomotion settings YAML (default: config/locomotion.yaml)");
   parser.addString("gait", "trot", "gait of the snapshot");
-  parser.addInt("repeats", 50, "", "timed iterations");
+  parser.addInt("repeats", 100, "", "timed iterations");
   parser.addInt("warmup", 10, "", "untimed iterations (warm start)");
+  parser.addFlag("no-kinematics-cache",
+                 "evaluate kinematics once per term instead of once per node (before/after)");
   if (!parser.parse(args))
     return 0;
   const int threads = parser.getInt("threads");
   if (threads < 1)
     throw pmpc::cli::UsageError("--threads must be >= 1");
+  if (parser.getInt("repeats") < 1 || parser.getInt("warmup") < 0)
+    throw pmpc::cli::UsageError("--repeats must be >= 1 and --warmup >= 0");
+  const std::string terrainName = parser.getString("terrain");
+  pmpc::sim::TerrainScene scene;
+  try {
+    scene = pmpc::sim::makeTerrain(terrainName, static_cast<std::uint64_t>(parser.getInt("seed")));
+  } catch (const std::invalid_argument& e) {
+    throw pmpc::cli::UsageError(e.what());
+  }
+  Gait gait;
+  try {
+    gait = makeGait(parser.getString("gait"));
+  } catch (const std::invalid_argument& e) {
+    throw pmpc::cli::UsageError(e.what());
+  }
+  setKinematicsCaching(!parser.getFlag("no-kinematics-cache"));
   auto robot = std::make_shared<const LocomotionModel>(makeLocomotionModel());
-  LocomotionSettings settings;
+  LocomotionSettings settings = loadLocomotionSettings(parser.getString("config"));
   settings.threads = threads;
-  LocomotionMpc mpc(robot, settings, 0.0, makeGait(parser.getString("gait")));
-  const Eigen::VectorXd X = nominalStandingState(mpc.problem());
+  LocomotionMpc mpc(robot, settings, 0.0, gait);
+  const double ground = std::max(0.0, scene.heightAt(scene.start.x(), scene.start.y()));
+  if (terrainName != "flat") {
+    pmpc::cli::progress("bench mpc", "building the terrain model of '" + terrainName + "'");
+    const auto params = pmpc::perception::loadPerceptionParams(
+        std::string(pmpc::paths::kSourceDir) + "/config/perception.yaml");
+    mpc.terrain().setTerrain(terrainFromHeightField(
+        [&scene](double x, double y) { return scene.heightAt(x, y); }, scene.extent, 0.04, params));
+    mpc.terrain().setFallbackHeight(ground);
+  }
+  Eigen::VectorXd X = nominalStandingState(mpc.problem());
+  X[3] = scene.start.x();
+  X[4] = scene.start.y();
+  X[5] += ground;
   const TwistCommand command{0.5, 0.0, 0.0};
-  std::vector<double> lq, qp, ls;
+  std::vector<double> lq, qp, ls, total;
   ocs2::MpcUpdate last;
+  int failures = 0;
   const auto stats =
       pmpc::cli::timeRepeated(parser.getInt("warmup"), parser.getInt("repeats"), [&] {
         last = mpc.update(0.0, X, command);
+        failures += last.success ? 0 : 1;
         lq.push_back(last.timing.lqMs);
         qp.push_back(last.timing.qpMs);
         ls.push_back(last.timing.lineSearchMs);
+        total.push_back(last.timing.totalMs);
       });
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-  };
+  // median_ms/p99_ms time the whole update (reference generation + one SQP iteration); the
+  // solver's own total (sqp_total_*) is the figure of the issue's goal.
   nlohmann::json result = pmpc::cli::toJson(stats);
-  result["lq_median_ms"] = median(lq);
-  result["qp_median_ms"] = median(qp);
-  result["linesearch_median_ms"] = median(ls);
+  result["sqp_total_median_ms"] = quantile(total, 0.5);
+  result["sqp_total_p99_ms"] = quantile(total, 0.99);
+  result["lq_median_ms"] = quantile(lq, 0.5);
+  result["lq_p99_ms"] = quantile(lq, 0.99);
+  result["qp_median_ms"] = quantile(qp, 0.5);
+  result["qp_p99_ms"] = quantile(qp, 0.99);
+  result["linesearch_median_ms"] = quantile(ls, 0.5);
+  result["terrain"] = terrainName;
   result["threads"] = threads;
+  result["terminal_weight"] = mpc.problem().terminalWeightSource;
+  result["kinematics_cache"] = !parser.getFlag("no-kinematics-cache");
   result["nodes"] = mpc.mpc().solver().grid().size();
+  result["failed_iterations"] = failures;
   result["last_status"] = ocs2::toString(last.status);
   pmpc::cli::printResult(result);
-  return 0;
+  return failures == 0 ? 0 : 1;
 }
 
 }  // namespace

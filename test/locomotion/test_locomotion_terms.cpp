@@ -3,10 +3,13 @@
 // swing splines vs their boundary conditions; standing MPC vs m g / 4 per foot.
 #include <gtest/gtest.h>
 
+#include "perceptive_mpc/locomotion/collision_constraint.h"
 #include "perceptive_mpc/locomotion/locomotion_constraints.h"
 #include "perceptive_mpc/locomotion/locomotion_costs.h"
 #include "perceptive_mpc/locomotion/locomotion_problem.h"
+#include "perceptive_mpc/locomotion/torque_limit_constraint.h"
 #include "perceptive_mpc/model/euler_zyx.h"
+#include "perceptive_mpc/model/kinematics.h"
 
 using namespace pmpc::locomotion;
 using S = SwitchedModelState;
@@ -158,4 +161,109 @@ TEST(FrictionCone, MatchesTheClosedFormOnFlatAndTiltedTerrain) {
   const Eigen::Matrix3d R = terrainRotation(n);
   EXPECT_LT((R.col(2) - n).norm(), 1e-12);
   EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+}
+
+TEST(TorqueLimits, StaticLegTorquesAndJacobiansMatchFiniteDifferences) {
+  Fixture fx;
+  TorqueLimitConstraint torque(robot());
+  checkConstraint(torque, fx, 0.1);
+  // Reference for tau = J' lambda by virtual work: the power lambda . v_foot of a joint velocity
+  // qdot_j equals tau_j qdot_j (foot velocity by central differences of the foot position).
+  ocs2::StageInfo info;
+  Eigen::VectorXd c;
+  torque.value(info, fx.x, fx.u, c);
+  const auto& m = *robot()->model;
+  pmpc::model::Data data(m);
+  auto footPosition = [&](const Eigen::VectorXd& x, int leg) {
+    pmpc::model::forwardKinematics(m, data, toModelConfiguration(x));
+    return pmpc::model::framePlacement(m, data, robot()->footFrames[static_cast<std::size_t>(leg)])
+        .translation;
+  };
+  for (int j = 0; j < 12; ++j) {
+    const int leg = j / 3;
+    Eigen::VectorXd xp = fx.x, xm = fx.x;
+    xp[S::kJoints + j] += 1e-6;
+    xm[S::kJoints + j] -= 1e-6;
+    const Eigen::Vector3d column = (footPosition(xp, leg) - footPosition(xm, leg)) / 2e-6;
+    const double tau = column.dot(fx.u.segment<3>(3 * leg));
+    const double limit = m.jointLimits[static_cast<std::size_t>(j)].effort;
+    EXPECT_NEAR(c[j], limit - tau, 1e-5 * (1 + std::abs(tau))) << "joint " << j;
+    EXPECT_NEAR(c[12 + j], tau + limit, 1e-5 * (1 + std::abs(tau))) << "joint " << j;
+  }
+}
+
+namespace {
+/// Terrain model with only an SDF: flat ground at z = 0, optionally a block of `blockHeight`
+/// under x in [0.1, 0.5] (the robot stands around the origin).
+pmpc::perception::TerrainModelPtr sdfTerrain(double blockHeight) {
+  auto terrain = std::make_shared<pmpc::perception::TerrainModel>();
+  terrain->grid.resolution = 0.04;
+  terrain->grid.rows = 50;
+  terrain->grid.cols = 50;
+  terrain->grid.origin = Eigen::Vector2d(-1.0, -1.0);
+  terrain->elevation = pmpc::perception::Layer::Zero(50, 50);
+  for (int r = 0; r < 50; ++r) {
+    for (int c = 0; c < 50; ++c) {
+      const Eigen::Vector2d p = terrain->grid.cellCenter(r, c);
+      if (p.x() > 0.1 && p.x() < 0.5)
+        terrain->elevation(r, c) = static_cast<float>(blockHeight);
+    }
+  }
+  terrain->sdf.build(terrain->grid, terrain->elevation, Eigen::Vector3d(-0.9, -0.9, -0.2),
+                     Eigen::Vector3d(0.9, 0.9, 0.8));
+  return terrain;
+}
+}  // namespace
+
+TEST(CollisionConstraint, KneeAndSwingFootRowsMatchFlatGroundAndFiniteDifferences) {
+  Fixture fx;
+  auto feet = std::make_shared<FootReferences>(*fx.holder->feet);
+  auto holder = std::make_shared<ReferenceHolder>();
+  holder->feet = feet;
+  CollisionConstraint collision(robot(), holder);
+  ocs2::StageInfo info;
+  info.time = 0.1;
+  info.mode = fx.modes.modeAt(0.1);              // trot: LF + RH in stance
+  EXPECT_EQ(collision.numConstraints(info), 0);  // no SDF: no rows
+  // Flat ground: the SDF above the ground is the height, so h_knee = z_knee - r_c exactly
+  // (reference: forward kinematics of the knee frame).
+  feet->terrain = sdfTerrain(0.0);
+  ASSERT_EQ(collision.numConstraints(info), 4 + 2);
+  Eigen::VectorXd c;
+  collision.value(info, fx.x, fx.u, c);
+  const auto& m = *robot()->model;
+  pmpc::model::Data data(m);
+  pmpc::model::forwardKinematics(m, data, toModelConfiguration(fx.x));
+  int row = 0;
+  for (int l = 0; l < 4; ++l) {
+    const auto li = static_cast<std::size_t>(l);
+    const double kneeZ =
+        pmpc::model::framePlacement(m, data, robot()->kneeFrames[li]).translation.z();
+    EXPECT_NEAR(c[row++], kneeZ - 0.08, 2e-3) << "knee " << l;
+    if (!inContact(info.mode, l)) {
+      const FootPhase& phase = feet->phaseAt(l, info.time);
+      const double footZ =
+          pmpc::model::framePlacement(m, data, robot()->footFrames[li]).translation.z();
+      EXPECT_NEAR(c[row++], footZ - collision.swingFootRelaxation(phase, info.time), 2e-3);
+    }
+  }
+  // With a block next to the legs, derivatives vs central differences.
+  feet->terrain = sdfTerrain(0.35);
+  checkConstraint(collision, fx, 0.1);
+  checkConstraint(collision, fx, 0.5);
+}
+
+TEST(CollisionConstraint, SwingRelaxationVanishesAtContactAndGuidesBackFromBelowTheMap) {
+  CollisionConstraint collision(robot(), nullptr);
+  FootPhase swing;
+  swing.contact = false;
+  swing.start = 1.0;
+  swing.end = 1.4;
+  EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.0), 0.0, 1e-12);
+  EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.2), 0.04, 1e-12);  // mid-swing margin
+  EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.4), 0.0, 1e-12);
+  swing.liftoffClearance = -0.05;  // starts 5 cm below the map
+  EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.0), -0.05, 1e-12);
+  EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.2), 0.04 - 0.025, 1e-12);
+  EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.4), 0.0, 1e-12);
 }

@@ -1,9 +1,11 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "ocs2_core/core/optimal_control_problem.h"
 #include "ocs2_core/mpc/mpc.h"
+#include "perceptive_mpc/locomotion/collision_constraint.h"
 #include "perceptive_mpc/locomotion/gait.h"
 #include "perceptive_mpc/locomotion/locomotion_costs.h"
 #include "perceptive_mpc/locomotion/locomotion_reference.h"
@@ -19,6 +21,12 @@ struct LocomotionSettings {
   double frictionMu = 0.1, frictionDelta = 5.0;  ///< relaxed barrier (DESIGN.md)
   double footholdMu = 0.1, footholdDelta = 0.005;
   double jointMu = 0.1, jointDelta = 0.01;
+  bool torqueLimits = true;  ///< torque rows of (6.20), tau = J' lambda per leg
+  double torqueMu = 1.0, torqueDelta = 1.0;
+  double torqueLimitScale = 1.0;  ///< of the URDF effort limits
+  bool collisions = true;         ///< SDF collision term (6.23) (rows only with an SDF)
+  CollisionSettings collision;
+  double collisionMu = 2.5, collisionDelta = 0.005;
   double swingKp = 3.0;
   bool terminalLqr = true;
   double horizon = 1.0;
@@ -38,6 +46,9 @@ struct LocomotionProblem {
   ocs2::FilterRealization filter;
   Eigen::MatrixXd Rnu;
   Eigen::MatrixXd terminalWeight;  ///< S_LQR (48 x 48)
+  /// How terminalWeight was obtained: "lqr" (6.24), "stage_fallback" (projected stage Hessian:
+  /// the LQR had no p.s.d. solution) or "none" (terminal_lqr off / projection failed).
+  std::string terminalWeightSource = "none";
 };
 
 LocomotionProblem makeLocomotionProblem(std::shared_ptr<const LocomotionModel> robot,

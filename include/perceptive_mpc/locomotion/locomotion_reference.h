@@ -31,12 +31,18 @@ struct FootPhase {
   Eigen::Matrix<double, Eigen::Dynamic, 3> halfSpaceA;
   Eigen::VectorXd halfSpaceB;
   int regionIndex = -1;
+  /// Swing only: SDF value at the lift-off foothold (negative: the foot starts below the map),
+  /// for the d_min(t) relaxation of (6.23).
+  double liftoffClearance = 0.0;
 };
 
 /// Per-foot references of one MPC update, shared read-only by the cost and constraint terms.
 struct FootReferences {
   std::array<std::vector<FootPhase>, 4> legs;
   double massTimesGravity = 0.0;
+  /// The terrain snapshot these references were computed on (null: flat fallback); its SDF is
+  /// what the collision term (6.23) reads during this update.
+  perception::TerrainModelPtr terrain;
 
   const FootPhase& phaseAt(int leg, double t) const;
   Eigen::Vector3d position(int leg, double t) const;

@@ -1,0 +1,93 @@
+#include "perceptive_mpc/locomotion/collision_constraint.h"
+
+#include <algorithm>
+
+#include <Eigen/Geometry>
+
+#include "perceptive_mpc/locomotion/foot_kinematics.h"
+#include "perceptive_mpc/locomotion/switched_model_state.h"
+
+namespace pmpc::locomotion {
+
+using S = SwitchedModelState;
+
+namespace {
+const perception::SignedDistanceField* sdfOf(const ReferenceHolder* holder) {
+  if (!holder || !holder->feet || !holder->feet->terrain || holder->feet->terrain->sdf.empty())
+    return nullptr;
+  return &holder->feet->terrain->sdf;
+}
+}  // namespace
+
+CollisionConstraint::CollisionConstraint(std::shared_ptr<const LocomotionModel> robot,
+                                         std::shared_ptr<const ReferenceHolder> references,
+                                         CollisionSettings settings)
+    : robot_(std::move(robot)), references_(std::move(references)), settings_(settings) {}
+
+int CollisionConstraint::numConstraints(const ocs2::StageInfo& info) const {
+  if (!sdfOf(references_.get()))
+    return 0;
+  return kNumLegs + (kNumLegs - numContacts(info.mode));
+}
+
+double CollisionConstraint::swingFootRelaxation(const FootPhase& phase, double t) const {
+  const double s =
+      std::clamp((t - phase.start) / std::max(phase.end - phase.start, 1e-6), 0.0, 1.0);
+  const double bump = settings_.midSwingMargin * 4.0 * s * (1.0 - s);
+  const double belowMap = std::min(0.0, phase.liftoffClearance);
+  return bump + belowMap * (1.0 - 3.0 * s * s + 2.0 * s * s * s);
+}
+
+void CollisionConstraint::value(const ocs2::StageInfo& info, const ocs2::vector_t& x,
+                                const ocs2::vector_t& u, ocs2::vector_t& c) const {
+  thread_local ocs2::VectorFunctionLinearApproximation scratch;
+  evaluate(info, x, u, scratch, false);
+  c = scratch.f;
+}
+
+void CollisionConstraint::linearization(const ocs2::StageInfo& info, const ocs2::vector_t& x,
+                                        const ocs2::vector_t& u,
+                                        ocs2::VectorFunctionLinearApproximation& out) const {
+  evaluate(info, x, u, out, true);
+}
+
+void CollisionConstraint::evaluate(const ocs2::StageInfo& info, const ocs2::vector_t& x,
+                                   const ocs2::vector_t& u,
+                                   ocs2::VectorFunctionLinearApproximation& out,
+                                   bool derivatives) const {
+  const int n = numConstraints(info);
+  if (derivatives) {
+    out.setZero(n, S::kStateDim, S::kInputDim);
+  } else {
+    out.f.setZero(n);
+  }
+  if (n == 0)
+    return;
+  const perception::SignedDistanceField& sdf = *sdfOf(references_.get());
+  const FootReferences& feet = *references_->feet;
+  const model::Model& m = *robot_->model;
+  KinematicsScratch& scratch = threadScratch(m);
+  updateKinematics(m, x, u, scratch);
+  Eigen::Vector3d gradient;
+  int row = 0;
+  auto addSphere = [&](int frame, double required) {
+    const FrameKinematics& fk = frameKinematics(m, frame, scratch);
+    out.f[row] = sdf.valueAndGradient(fk.position, gradient) - required;
+    if (derivatives)
+      out.dfdx.row(row) = gradient.transpose() * fk.positionByX;
+    ++row;
+  };
+  for (int l = 0; l < kNumLegs; ++l) {
+    const auto li = static_cast<std::size_t>(l);
+    addSphere(robot_->kneeFrames[li], settings_.kneeRadius);
+    if (!inContact(info.mode, l)) {
+      const FootPhase& phase = feet.phaseAt(l, info.time);
+      // At a phase boundary the schedule may already be in contact: no swing relaxation.
+      addSphere(
+          robot_->footFrames[li],
+          settings_.footRadius + (phase.contact ? 0.0 : swingFootRelaxation(phase, info.time)));
+    }
+  }
+}
+
+}  // namespace pmpc::locomotion
