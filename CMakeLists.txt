@@ -41,6 +41,7 @@ include(cmake/pmpc_common.cmake)
 # One fragment per library; each defines its target, its tests and its CLI commands.
 include(cmake/pmpc_config.cmake)
 include(cmake/ocs2_core.cmake OPTIONAL)
+include(cmake/ocs2_core_slq.cmake OPTIONAL)
 include(cmake/pmpc_model.cmake OPTIONAL)
 include(cmake/pmpc_perception.cmake OPTIONAL)
 include(cmake/pmpc_sim.cmake OPTIONAL)
