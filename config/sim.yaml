@@ -31,15 +31,19 @@ stand:                    # joint PD of the stand controller: tau = kp (q_nom - 
 
 # Depth sensors on the base. Sensor frame: x along the optical axis, y left, z up; pose = position
 # [m] and roll, pitch, yaw [rad] (R = Rz(yaw) Ry(pitch) Rx(roll)) in the base frame. The four
-# cameras sit where the ANYmal C URDF has its depth cameras, pitched 30 deg down.
+# cameras sit where the ANYmal C URDF has its depth cameras, pitched 30 deg down; the front and
+# rear ones are moved just outside the face collision boxes (x = +-0.4145..0.5245), since rays that
+# start inside the robot hit it and are dropped. Front/rear resolve ~1.6 cm at 1 m so that 20 cm
+# stepping stones get enough points to be segmented (a ray costs ~0.2 us: ~9x real time with
+# all four sensors at 20 Hz vs ~20x without).
 depth_sensor_names: [front, rear, left, right]
 depth_sensors:
   front:
     pattern: camera       # camera | dome
-    position: [0.4617, 0.0, -0.0292]
+    position: [0.5300, 0.0, -0.0292]
     rpy: [0.0, 0.5236, 0.0]
-    horizontal_rays: 32
-    vertical_rays: 24
+    horizontal_rays: 96
+    vertical_rays: 60
     horizontal_fov: 1.50  # [rad] (camera)
     vertical_fov: 1.00    # [rad] (camera)
     min_elevation: -1.2   # [rad] (dome)
@@ -51,10 +55,10 @@ depth_sensors:
     rate: 20.0            # [Hz]
   rear:
     pattern: camera       # camera | dome
-    position: [-0.4617, 0.0, -0.0292]
+    position: [-0.5300, 0.0, -0.0292]
     rpy: [0.0, 0.5236, 3.14159265359]
-    horizontal_rays: 32
-    vertical_rays: 24
+    horizontal_rays: 96
+    vertical_rays: 60
     horizontal_fov: 1.50  # [rad] (camera)
     vertical_fov: 1.00    # [rad] (camera)
     min_elevation: -1.2   # [rad] (dome)
