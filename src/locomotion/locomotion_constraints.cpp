@@ -153,8 +153,13 @@ int FootholdConstraint::numConstraints(const ocs2::StageInfo& info) const {
     return 0;
   int n = 0;
   for (int l = 0; l < kNumLegs; ++l) {
-    if (inContact(info.mode, l))
-      n += static_cast<int>(feet->phaseAt(l, info.time).halfSpaceB.size());
+    if (!inContact(info.mode, l))
+      continue;
+    // Only a stance phase constrains the foot: at a phase boundary that disagrees with the
+    // node's mode, the swing phase carries the NEXT foothold's polygon.
+    const FootPhase& phase = feet->phaseAt(l, info.time);
+    if (phase.contact)
+      n += static_cast<int>(phase.halfSpaceB.size());
   }
   return n;
 }
@@ -183,7 +188,7 @@ void FootholdConstraint::linearization(const ocs2::StageInfo& info, const ocs2::
       continue;
     const FootPhase& phase = feet.phaseAt(l, info.time);
     const int k = static_cast<int>(phase.halfSpaceB.size());
-    if (k == 0)
+    if (k == 0 || !phase.contact)
       continue;
     const FrameKinematics& fk =
         frameKinematics(m, robot_->footFrames[static_cast<std::size_t>(l)], scratch);

@@ -6,6 +6,8 @@
 #include "ocs2_core/constraint/soft_inequality.h"
 #include "ocs2_core/cost/lqr_terminal_weight.h"
 #include "ocs2_core/cost/quadratic_cost.h"
+#include "perceptive_mpc/locomotion/diagonal_least_squares_cost.h"
+#include "perceptive_mpc/locomotion/joint_limit_barrier_cost.h"
 #include "perceptive_mpc/locomotion/locomotion_constraints.h"
 #include "perceptive_mpc/locomotion/torque_limit_constraint.h"
 
@@ -84,7 +86,8 @@ LocomotionProblem makeLocomotionProblem(std::shared_ptr<const LocomotionModel> r
   p.original->dynamics = p.dynamics;
   auto residual = std::make_shared<TrackingResidual>(robot, p.references);
   const Eigen::MatrixXd W = settings.weights.diagonal().asDiagonal();
-  p.original->stageCosts.push_back(std::make_shared<ocs2::LeastSquaresCost>(residual, W));
+  p.original->stageCosts.push_back(
+      std::make_shared<DiagonalLeastSquaresCost>(residual, settings.weights.diagonal()));
   p.original->equalityConstraints.push_back(
       std::make_shared<ContactEqualityConstraint>(robot, p.references, settings.swingKp));
   p.original->softInequalities.push_back(std::make_shared<ocs2::RelaxedBarrierCost>(
@@ -95,9 +98,10 @@ LocomotionProblem makeLocomotionProblem(std::shared_ptr<const LocomotionModel> r
       std::make_shared<FootholdConstraint>(robot, p.references),
       Eigen::VectorXd::Constant(1, settings.footholdMu),
       Eigen::VectorXd::Constant(1, settings.footholdDelta)));
-  p.original->softInequalities.push_back(std::make_shared<ocs2::RelaxedBarrierCost>(
-      std::make_shared<JointLimitConstraint>(robot), Eigen::VectorXd::Constant(1, settings.jointMu),
-      Eigen::VectorXd::Constant(1, settings.jointDelta)));
+  // Joint position/velocity rows of (6.20): a diagonal barrier cost (same model as
+  // RelaxedBarrierCost(JointLimitConstraint), without its dense products).
+  p.original->stageCosts.push_back(
+      std::make_shared<JointLimitBarrierCost>(*robot, settings.jointMu, settings.jointDelta));
   if (settings.collisions) {
     p.original->softInequalities.push_back(std::make_shared<ocs2::RelaxedBarrierCost>(
         std::make_shared<CollisionConstraint>(robot, p.references, settings.collision),

@@ -46,10 +46,13 @@ PlanRolloutResult runPlanRollout(LocomotionMpc& mpc, const Eigen::VectorXd& init
   const perception::TerrainModelPtr terrain = mpc.terrain().snapshot();
   const bool hasSdf = terrain && !terrain->sdf.empty();
   const int ticks = static_cast<int>(std::round(settings.duration / settings.tick));
+  std::string lastStatus = "none";
   for (int k = 0; k < ticks; ++k) {
     const double t = k * settings.tick;
     if (k % settings.ticksPerUpdate == 0) {
       const ocs2::MpcUpdate update = mpc.update(t, X, command);
+      lastStatus =
+          ocs2::toString(update.status) + (update.message.empty() ? "" : ": ") + update.message;
       if (!update.success)
         ++result.failedUpdates;
       result.timings.push_back(update.timing);
@@ -70,9 +73,16 @@ PlanRolloutResult runPlanRollout(LocomotionMpc& mpc, const Eigen::VectorXd& init
     ocs2::discreteFlow(*mpc.problem().shaped->dynamics, ocs2::IntegratorType::RK2, info,
                        settings.tick, X, nu, ws, Xnext);
     X.swap(Xnext);
-    if (!X.allFinite())
+    if (!X.allFinite()) {
+      int firstBad = 0;
+      while (firstBad < X.size() && std::isfinite(X[firstBad]))
+        ++firstBad;
       throw std::runtime_error("runPlanRollout: the predicted state diverged (NaN) at t = " +
-                               std::to_string(t + settings.tick) + " s");
+                               std::to_string(t + settings.tick) +
+                               " s (first non-finite state entry " + std::to_string(firstBad) +
+                               ", policy input " + (nu.allFinite() ? "finite" : "NaN") +
+                               ", last update: " + lastStatus + ")");
+    }
     result.maxHorizontalDeviation = std::max(
         result.maxHorizontalDeviation, (X.segment<2>(SwitchedModelState::kPosition) -
                                         initialState.segment<2>(SwitchedModelState::kPosition))

@@ -8,6 +8,7 @@
 #include "cli/arg_parser.h"
 #include "cli/command_registry.h"
 #include "cli/timing.h"
+#include "ocs2_core/dynamics/discretization.h"
 #include "perceptive_mpc/locomotion/foot_kinematics.h"
 #include "perceptive_mpc/locomotion/locomotion_config.h"
 #include "perceptive_mpc/locomotion/locomotion_problem.h"
@@ -25,6 +26,65 @@ double quantile(std::vector<double> v, double q) {
     return 0.0;
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+/// Mean time [us] per node of each term's quadratic model / linearization over the nodes of the
+/// current plan (one thread): where the LQ approximation time goes.
+nlohmann::json termBreakdown(const LocomotionMpc& mpc, double dt) {
+  const ocs2::Policy& policy = mpc.policy();
+  const ocs2::OptimalControlProblem& p = *mpc.problem().shaped;
+  ocs2::ScalarFunctionQuadraticApproximation cost;
+  ocs2::VectorFunctionLinearApproximation lin;
+  ocs2::DiscretizationWorkspace ws;
+  std::vector<std::pair<std::string, double>> totals;
+  auto add = [&totals](const std::string& name, double ms) {
+    for (auto& [n, v] : totals) {
+      if (n == name) {
+        v += ms;
+        return;
+      }
+    }
+    totals.emplace_back(name, ms);
+  };
+  const char* softNames[] = {"friction", "foothold", "collision", "torque_limits"};
+  const char* stageNames[] = {"tracking", "joint_limits"};
+  int nodes = 0;
+  for (int repeat = 0; repeat < 5; ++repeat) {
+    for (std::size_t k = 0; k + 1 < policy.times.size(); ++k) {
+      ocs2::StageInfo info;
+      info.time = policy.times[k];
+      info.mode = policy.modeSchedule.modeAt(info.time);
+      info.targets = &mpc.lastTargets().targets;
+      const Eigen::VectorXd& X = policy.states[k];
+      const Eigen::VectorXd& V = policy.inputs[k];
+      cost.setZero(48, 24);
+      setKinematicsCaching(false);  // each term pays its own kinematics here
+      pmpc::cli::Stopwatch watch;
+      ocs2::discreteFlowLinearization(*p.dynamics, ocs2::IntegratorType::RK2, info, dt, X, V, ws,
+                                      lin);
+      add("dynamics_rk2", watch.elapsedMs());
+      for (std::size_t i = 0; i < p.stageCosts.size(); ++i) {
+        watch.restart();
+        p.stageCosts[i]->addQuadraticApproximation(info, X, V, cost);
+        add(i < 2 ? stageNames[i] : "stage_cost_" + std::to_string(i), watch.elapsedMs());
+      }
+      for (std::size_t i = 0; i < p.softInequalities.size(); ++i) {
+        watch.restart();
+        p.softInequalities[i]->addQuadraticApproximation(info, X, V, cost);
+        add(i < 4 ? softNames[i] : "soft_" + std::to_string(i), watch.elapsedMs());
+      }
+      for (const auto& c : p.equalityConstraints) {
+        watch.restart();
+        c->linearization(info, X, V, lin);
+        add("contact_equalities", watch.elapsedMs());
+      }
+      ++nodes;
+    }
+  }
+  nlohmann::json out;
+  for (const auto& [name, ms] : totals)
+    out[name] = 1000.0 * ms / std::max(nodes, 1);
+  return out;
 }
 
 int runBenchMpc(const std::vector<std::string>& args) {
@@ -108,6 +168,9 @@ int runBenchMpc(const std::vector<std::string>& args) {
   result["nodes"] = mpc.mpc().solver().grid().size();
   result["failed_iterations"] = failures;
   result["last_status"] = ocs2::toString(last.status);
+  const bool cache = !parser.getFlag("no-kinematics-cache");
+  result["term_us_per_node"] = termBreakdown(mpc, settings.dt);
+  setKinematicsCaching(cache);
   pmpc::cli::printResult(result);
   return failures == 0 ? 0 : 1;
 }

@@ -3,7 +3,10 @@
 // swing splines vs their boundary conditions; standing MPC vs m g / 4 per foot.
 #include <gtest/gtest.h>
 
+#include "ocs2_core/constraint/soft_inequality.h"
 #include "perceptive_mpc/locomotion/collision_constraint.h"
+#include "perceptive_mpc/locomotion/diagonal_least_squares_cost.h"
+#include "perceptive_mpc/locomotion/joint_limit_barrier_cost.h"
 #include "perceptive_mpc/locomotion/locomotion_constraints.h"
 #include "perceptive_mpc/locomotion/locomotion_costs.h"
 #include "perceptive_mpc/locomotion/locomotion_problem.h"
@@ -266,4 +269,52 @@ TEST(CollisionConstraint, SwingRelaxationVanishesAtContactAndGuidesBackFromBelow
   EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.0), -0.05, 1e-12);
   EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.2), 0.04 - 0.025, 1e-12);
   EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.4), 0.0, 1e-12);
+}
+
+namespace {
+/// Both costs' quadratic models at the fixture point agree to rounding.
+void expectSameQuadraticModel(const ocs2::StageCost& a, const ocs2::StageCost& b, const Fixture& fx,
+                              double t) {
+  ocs2::StageInfo info;
+  info.time = t;
+  info.mode = fx.modes.modeAt(t);
+  info.targets = &fx.targets;
+  ocs2::ScalarFunctionQuadraticApproximation qa, qb;
+  qa.setZero(24, 24);
+  qb.setZero(24, 24);
+  a.addQuadraticApproximation(info, fx.x, fx.u, qa);
+  b.addQuadraticApproximation(info, fx.x, fx.u, qb);
+  const double scale = 1.0 + std::abs(qb.f) + qb.dfdxx.cwiseAbs().maxCoeff();
+  EXPECT_NEAR(qa.f, qb.f, 1e-10 * scale);
+  EXPECT_NEAR(a.value(info, fx.x, fx.u), b.value(info, fx.x, fx.u), 1e-10 * scale);
+  EXPECT_LT((qa.dfdx - qb.dfdx).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  EXPECT_LT((qa.dfdu - qb.dfdu).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  EXPECT_LT((qa.dfdxx - qb.dfdxx).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  EXPECT_LT((qa.dfdux - qb.dfdux).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  EXPECT_LT((qa.dfduu - qb.dfduu).cwiseAbs().maxCoeff(), 1e-10 * scale);
+}
+}  // namespace
+
+// The specialised costs against ocs2's generic ones (dense W, generic relaxed barrier).
+TEST(SpecialisedCosts, MatchTheGenericLeastSquaresAndBarrierCosts) {
+  Fixture fx;
+  auto residual = std::make_shared<TrackingResidual>(robot(), fx.holder);
+  const Eigen::VectorXd w = TrackingWeights{}.diagonal();
+  const DiagonalLeastSquaresCost diagonal(residual, w);
+  const ocs2::LeastSquaresCost dense(residual, w.asDiagonal().toDenseMatrix());
+  // Joint limits: push some joints and velocities close to / beyond their limits so that both
+  // the log and the quadratic branch of (6.18) are exercised.
+  Fixture limits;
+  const auto& m = *robot()->model;
+  limits.x[S::kJoints + 1] = m.jointLimits[1].upper - 0.003;
+  limits.x[S::kJoints + 5] = m.jointLimits[5].lower + 0.2;
+  limits.u[S::kJointVelocities + 2] = -(m.jointLimits[2].velocity - 0.05);
+  const JointLimitBarrierCost direct(*robot(), 0.1, 0.01);
+  const ocs2::RelaxedBarrierCost generic(std::make_shared<JointLimitConstraint>(robot()),
+                                         Eigen::VectorXd::Constant(1, 0.1),
+                                         Eigen::VectorXd::Constant(1, 0.01));
+  for (double t : {0.1, 0.5}) {
+    expectSameQuadraticModel(diagonal, dense, fx, t);
+    expectSameQuadraticModel(direct, generic, limits, t);
+  }
 }
