@@ -1,0 +1,482 @@
+#include "ocs2_core/slq/slq_solver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ocs2 {
+
+namespace {
+double elapsedMs(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+bool lqModelFinite(const NodeLqModel& n) {
+  return n.dynamics.dfdx.allFinite() && n.dynamics.dfdu.allFinite() && std::isfinite(n.cost.f) &&
+         n.cost.dfdx.allFinite() && n.cost.dfdu.allFinite() && n.cost.dfdxx.allFinite() &&
+         n.cost.dfdux.allFinite() && n.cost.dfduu.allFinite() && n.equalities.f.allFinite() &&
+         n.equalities.dfdx.allFinite() && n.equalities.dfdu.allFinite();
+}
+}  // namespace
+
+std::string toString(SlqStatus status) {
+  switch (status) {
+    case SlqStatus::Converged:
+      return "converged";
+    case SlqStatus::IterationLimit:
+      return "iteration_limit";
+    case SlqStatus::LineSearchFailed:
+      return "line_search_failed";
+    case SlqStatus::RolloutDiverged:
+      return "rollout_diverged";
+    case SlqStatus::NonFinite:
+      return "non_finite";
+    case SlqStatus::ProjectionFailed:
+      return "projection_failed";
+    case SlqStatus::RiccatiFailed:
+      return "riccati_failed";
+  }
+  return "?";
+}
+
+SlqSolver::SlqSolver(std::shared_ptr<const OptimalControlProblem> problem, SlqSettings settings)
+    : problem_(std::move(problem)), settings_(settings) {
+  if (!problem_) {
+    throw std::invalid_argument("SlqSolver: problem is null");
+  }
+  problem_->validate();
+  if (!problem_->hardInequalities.empty()) {
+    throw std::invalid_argument(
+        "SlqSolver: hard inequalities are not supported by single shooting; register them as "
+        "softInequalities (relaxed barrier) or use the SqpSolver");
+  }
+  if (!(settings_.dt > 0.0) || settings_.maxIterations < 1 || !(settings_.minStepSize > 0.0) ||
+      !(settings_.backtrack > 0.0 && settings_.backtrack < 1.0) ||
+      !(settings_.equalityPenalty >= 0.0) || !(settings_.riccatiStepScale > 0.0) ||
+      !(settings_.maxStateMagnitude > 0.0)) {
+    throw std::invalid_argument(
+        "SlqSolver: need dt > 0, maxIterations >= 1, minStepSize > 0, 0 < backtrack < 1, "
+        "equalityPenalty >= 0, riccatiStepScale > 0, maxStateMagnitude > 0");
+  }
+}
+
+void SlqSolver::reset() {
+  hasPolicy_ = false;
+  policy_ = Policy();
+}
+
+void SlqSolver::setInitialGuess(const Policy& guess) {
+  if (guess.empty() || guess.states.front().size() != problem_->stateDim() ||
+      guess.inputs.front().size() != problem_->inputDim() ||
+      guess.gains.size() != guess.times.size()) {
+    throw std::invalid_argument("SlqSolver::setInitialGuess: empty guess or wrong dimensions");
+  }
+  policy_ = guess;
+  hasPolicy_ = true;
+}
+
+bool SlqSolver::rollout(const vector_t& x0, scalar_t alpha, bool usePolicy, Rollout& out) {
+  const OptimalControlProblem& ocp = *problem_;
+  const int N = static_cast<int>(grid_.size()) - 1;
+  const int nu = ocp.inputDim();
+  out.x.resize(N + 1);
+  out.u.resize(N + 1);
+  out.x[0] = x0;
+  for (int k = 0; k < N; ++k) {
+    const GridNode& node = grid_[k];
+    if (node.preEvent) {
+      ocp.dynamics->jumpMap(node.time, node.mode, node.postMode, out.x[k], out.x[k + 1]);
+      out.u[k].resize(0);
+    } else {
+      vector_t& u = out.u[k];
+      if (usePolicy) {
+        // Previous policy (warm start / initial guess), held constant beyond its end.
+        u = policy_.evaluate(
+            std::min(std::max(node.time, policy_.startTime()), policy_.finalTime()), out.x[k]);
+      } else if (gains_.empty()) {
+        if (!targets_->empty() && targets_->inputs.front().size() == nu) {
+          targets_->inputAt(node.time, u);
+        } else {
+          u.setZero(nu);
+        }
+      } else {
+        // u = u_k + alpha l_k + K_k (x - x_k)   (the SLQ policy update).
+        scratch_ = out.x[k] - nominal_.x[k];
+        u = nominal_.u[k];
+        u.noalias() += alpha * feedforward_[k];
+        u.noalias() += gains_[k] * scratch_;
+      }
+      const StageInfo info{node.time, node.mode, targets_};
+      discreteFlow(*ocp.dynamics, IntegratorType::RK4, info, grid_[k + 1].time - node.time,
+                   out.x[k], u, discretization_, out.x[k + 1]);
+      if (!u.allFinite()) {
+        message_ = "non-finite input in the rollout at t = " + std::to_string(node.time);
+        return false;
+      }
+    }
+    const vector_t& xn = out.x[k + 1];
+    if (!xn.allFinite() || xn.lpNorm<Eigen::Infinity>() > settings_.maxStateMagnitude) {
+      message_ = "rollout diverged at t = " + std::to_string(grid_[k + 1].time) +
+                 " (|x|_inf = " + std::to_string(xn.lpNorm<Eigen::Infinity>()) + ")";
+      return false;
+    }
+  }
+  out.u[N].resize(0);
+  evaluateCost(out);
+  if (!std::isfinite(out.merit)) {
+    message_ = "non-finite rollout cost";
+    return false;
+  }
+  return true;
+}
+
+void SlqSolver::evaluateCost(Rollout& r) {
+  const OptimalControlProblem& ocp = *problem_;
+  const int N = static_cast<int>(grid_.size()) - 1;
+  r.cost = 0.0;
+  r.maxEqualityViolation = 0.0;
+  r.minSoftConstraint = std::numeric_limits<scalar_t>::infinity();
+  scalar_t equalitySq = 0.0;
+  for (int k = 0; k < N; ++k) {
+    if (grid_[k].preEvent) {
+      continue;
+    }
+    const StageInfo info{grid_[k].time, grid_[k].mode, targets_};
+    const scalar_t h = grid_[k + 1].time - grid_[k].time;
+    scalar_t L = 0.0;
+    for (const auto& term : ocp.stageCosts) {
+      L += term->value(info, r.x[k], r.u[k]);
+    }
+    for (const auto& term : ocp.softInequalities) {
+      L += term->value(info, r.x[k], r.u[k]);
+      r.minSoftConstraint = std::min(r.minSoftConstraint, term->minimumValue(info, r.x[k], r.u[k]));
+    }
+    r.cost += h * L;  // rectangle rule, as the SQP's zero-order-hold transcription
+    for (const auto& c : ocp.equalityConstraints) {
+      if (c->numConstraints(info) == 0) {
+        continue;
+      }
+      c->value(info, r.x[k], r.u[k], scratch_);
+      equalitySq += h * scratch_.squaredNorm();
+      r.maxEqualityViolation = std::max(r.maxEqualityViolation, scratch_.lpNorm<Eigen::Infinity>());
+    }
+  }
+  const StageInfo terminalInfo{grid_[N].time, grid_[N].mode, targets_};
+  for (const auto& term : ocp.terminalCosts) {
+    r.cost += term->value(terminalInfo, r.x[N]);
+  }
+  r.merit = r.cost + 0.5 * settings_.equalityPenalty * equalitySq;
+}
+
+bool SlqSolver::approximate(SlqStatus& status, std::string& message) {
+  const OptimalControlProblem& ocp = *problem_;
+  const int N = static_cast<int>(grid_.size()) - 1;
+  const int nx = ocp.stateDim();
+  const int nu = ocp.inputDim();
+  nodes_.resize(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    NodeLqModel& node = nodes_[k];
+    const StageInfo info{grid_[k].time, grid_[k].mode, targets_};
+    const vector_t& x = nominal_.x[k];
+    if (k == N) {
+      node.cost.setZero(nx, 0);
+      for (const auto& term : ocp.terminalCosts) {
+        term->addQuadraticApproximation(info, x, node.cost);
+      }
+      node.equalities.setZero(0, nx, 0);
+      if (!(std::isfinite(node.cost.f) && node.cost.dfdx.allFinite() &&
+            node.cost.dfdxx.allFinite())) {
+        status = SlqStatus::NonFinite;
+        message = "NaN/Inf in the terminal cost model";
+        return false;
+      }
+      continue;
+    }
+    if (grid_[k].preEvent) {
+      // dx+ = dJ/dx dx- (the rollout is consistent: no offset).
+      ocp.dynamics->jumpMapLinearization(grid_[k].time, grid_[k].mode, grid_[k].postMode, x,
+                                         node.dynamics);
+      node.cost.setZero(nx, 0);
+      node.equalities.setZero(0, nx, 0);
+      if (!node.dynamics.dfdx.allFinite()) {
+        status = SlqStatus::NonFinite;
+        message = "NaN/Inf in the jump map Jacobian at t = " + std::to_string(grid_[k].time);
+        return false;
+      }
+      continue;
+    }
+    const vector_t& u = nominal_.u[k];
+    // Continuous-time model (3.11): A, B of the flow map; the drift is zero along the rollout.
+    ocp.dynamics->flowMapLinearization(info, x, u, node.dynamics);
+    node.dynamics.f.setZero(nx);
+    // (3.13)-(3.14): running cost L per unit time, GGN + relaxed-barrier curvature (6.32).
+    node.cost.setZero(nx, nu);
+    for (const auto& term : ocp.stageCosts) {
+      term->addQuadraticApproximation(info, x, u, node.cost);
+    }
+    for (const auto& term : ocp.softInequalities) {
+      term->addQuadraticApproximation(info, x, u, node.cost);
+    }
+    // (3.12): stacked state-input equalities C dx + D du + e = 0.
+    int rows = 0;
+    for (const auto& c : ocp.equalityConstraints) {
+      rows += c->numConstraints(info);
+    }
+    node.equalities.setZero(rows, nx, nu);
+    int row = 0;
+    for (const auto& c : ocp.equalityConstraints) {
+      const int m = c->numConstraints(info);
+      if (m == 0) {
+        continue;
+      }
+      c->linearization(info, x, u, linearization_);
+      node.equalities.f.segment(row, m) = linearization_.f;
+      node.equalities.dfdx.middleRows(row, m) = linearization_.dfdx;
+      node.equalities.dfdu.middleRows(row, m) = linearization_.dfdu;
+      row += m;
+    }
+    if (!lqModelFinite(node)) {
+      status = SlqStatus::NonFinite;
+      message = "NaN/Inf in the LQ model of node " + std::to_string(k) +
+                " (t = " + std::to_string(grid_[k].time) + ")";
+      return false;
+    }
+    if (rows > 0) {
+      if (!computeEqualityProjection(node.equalities, node.projectionWorkspace, node.projection)) {
+        status = SlqStatus::ProjectionFailed;
+        message =
+            "equality constraints of node " + std::to_string(k) + " are not of full row rank in u";
+        return false;
+      }
+      projectQuadraticCost(node.cost, node.projection, node.projectedCost);
+      projectLinearDynamics(node.dynamics, node.projection, node.projectedDynamics);
+    }
+  }
+  return true;
+}
+
+bool SlqSolver::backwardPass(SlqStatus& status, std::string& message, int& substeps) {
+  const int N = static_cast<int>(grid_.size()) - 1;
+  value_.resize(N + 1);
+  gains_.resize(N + 1);
+  feedforward_.resize(N + 1);
+  value_[N].S = nodes_[N].cost.dfdxx;
+  value_[N].s = nodes_[N].cost.dfdx;
+  substeps = 0;
+  for (int k = N - 1; k >= 0; --k) {
+    NodeLqModel& node = nodes_[k];
+    if (grid_[k].preEvent) {
+      // Value function jump at the event: V-(dx-) = V+(J dx-).
+      const matrix_t& J = node.dynamics.dfdx;
+      value_[k].S.noalias() = J.transpose() * value_[k + 1].S * J;
+      value_[k].s.noalias() = J.transpose() * value_[k + 1].s;
+      gains_[k].resize(0, 0);
+      feedforward_[k].resize(0);
+      continue;
+    }
+    const bool projected = node.equalities.f.size() > 0;
+    const ScalarFunctionQuadraticApproximation& cost = projected ? node.projectedCost : node.cost;
+    const VectorFunctionLinearApproximation& flow =
+        projected ? node.projectedDynamics : node.dynamics;
+    if (!factorizeInputHessian(cost, riccati_)) {
+      status = SlqStatus::RiccatiFailed;
+      message = "projected input Hessian of node " + std::to_string(k) +
+                " is not positive definite (add input cost)";
+      return false;
+    }
+    const scalar_t h = grid_[k + 1].time - grid_[k].time;
+    // Fixed step matching the grid: the LQ model exists at the rollout nodes only and is held
+    // over the interval like the input (zero-order hold) and the cost (rectangle rule), so a
+    // finer or adaptive step would only integrate that piecewise-constant model more precisely.
+    // Substeps are added where the closed loop is fast (stiffness guard for RK4).
+    const int m =
+        riccatiSubsteps(cost, flow, value_[k + 1].S, h, settings_.riccatiStepScale, riccati_);
+    // Two halves: the gains of the interval come from the value function at its midpoint. The
+    // input is held over [t_k, t_k+1], and a held input matches the continuous optimal control at
+    // the interval's centre to second order (midpoint rule); sampling at t_k would shift the whole
+    // policy by h/2 (an O(h) error in u against the SQP's transcription of the same grid).
+    value_[k] = value_[k + 1];
+    bool ok = integrateRiccatiBackward(cost, flow, 0.5 * h, m, riccati_, value_[k]);
+    if (ok && value_[k].S.allFinite() && value_[k].s.allFinite()) {
+      riccatiGains(cost, flow, value_[k], riccati_, projectedGain_, projectedFeedforward_);
+      ok = integrateRiccatiBackward(cost, flow, 0.5 * h, m, riccati_, value_[k]);
+    }
+    substeps += 2 * m;
+    if (!ok || !value_[k].S.allFinite() || !value_[k].s.allFinite()) {
+      status = SlqStatus::RiccatiFailed;
+      message = "Riccati ODE failed on the interval at t = " + std::to_string(grid_[k].time) +
+                " (input Hessian not positive definite or non-finite value function)";
+      return false;
+    }
+    // Full-input gains (3.15).
+    if (projected) {
+      expandProjectedGain(node, projectedGain_, gains_[k]);
+      scratch_.setZero(value_[k].s.size());
+      expandProjectedInput(node, scratch_, projectedFeedforward_, feedforward_[k]);
+    } else {
+      gains_[k] = projectedGain_;
+      feedforward_[k] = projectedFeedforward_;
+    }
+  }
+  return true;
+}
+
+void SlqSolver::buildPolicy() {
+  const int N = static_cast<int>(grid_.size()) - 1;
+  policy_.times.resize(N + 1);
+  policy_.states.resize(N + 1);
+  policy_.inputs.resize(N + 1);
+  policy_.gains.resize(N + 1);
+  int lastRegular = 0;
+  for (int k = 0; k <= N; ++k) {
+    policy_.times[k] = grid_[k].time;
+    policy_.states[k] = nominal_.x[k];
+    if (k < N && !grid_[k].preEvent) {
+      lastRegular = k;
+    }
+    // Pre-event and final nodes carry no input: hold the last regular one (as the SQP does).
+    policy_.inputs[k] = nominal_.u[lastRegular];
+    policy_.gains[k] = gains_[lastRegular];
+  }
+  hasPolicy_ = true;
+}
+
+SlqResult SlqSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
+                           const ModeSchedule& modeSchedule, const TargetTrajectories& targets) {
+  const auto startTotal = std::chrono::steady_clock::now();
+  if (x0.size() != problem_->stateDim() || !x0.allFinite()) {
+    throw std::invalid_argument("SlqSolver::solve: x0 must be finite with stateDim entries");
+  }
+  SlqResult result;
+  targets_ = &targets;
+  grid_ = makeTimeGrid(t0, tf, settings_.dt, modeSchedule);
+  gains_.clear();
+  feedforward_.clear();
+  auto fail = [&](SlqStatus status, std::string message) {
+    result.success = false;
+    result.status = status;
+    result.message = std::move(message);
+    result.timing.totalMs = elapsedMs(startTotal);
+    return result;
+  };
+
+  // Initial rollout: the previous policy (warm start) or the target input / zero.
+  auto start = std::chrono::steady_clock::now();
+  if (!rollout(x0, 0.0, hasPolicy_ && !policy_.empty(), nominal_)) {
+    return fail(SlqStatus::RolloutDiverged, "initial rollout: " + message_);
+  }
+  result.timing.lineSearchMs += elapsedMs(start);
+  result.finalCost = nominal_.cost;
+  result.finalMerit = nominal_.merit;
+  result.finalEqualityViolation = nominal_.maxEqualityViolation;
+
+  scalar_t lastRelativeChange = std::numeric_limits<scalar_t>::infinity();
+  scalar_t firstFeedforward = 0.0;
+  for (int iter = 0; iter < settings_.maxIterations; ++iter) {
+    SlqIterationMetrics metrics;
+    metrics.cost = nominal_.cost;
+    metrics.merit = nominal_.merit;
+    metrics.maxEqualityViolation = nominal_.maxEqualityViolation;
+    metrics.minSoftConstraint = nominal_.minSoftConstraint;
+    SlqStatus status = SlqStatus::IterationLimit;
+    std::string message;
+
+    start = std::chrono::steady_clock::now();
+    const bool lqOk = approximate(status, message);
+    metrics.lqMs = elapsedMs(start);
+    result.timing.lqMs += metrics.lqMs;
+    if (!lqOk) {
+      result.metrics.push_back(metrics);
+      return fail(status, message);
+    }
+
+    start = std::chrono::steady_clock::now();
+    const bool riccatiOk = backwardPass(status, message, metrics.riccatiSubsteps);
+    metrics.riccatiMs = elapsedMs(start);
+    result.timing.riccatiMs += metrics.riccatiMs;
+    if (!riccatiOk) {
+      gains_.clear();
+      result.metrics.push_back(metrics);
+      return fail(status, message);
+    }
+    for (std::size_t k = 0; k < feedforward_.size(); ++k) {
+      if (feedforward_[k].size() > 0) {
+        metrics.maxFeedforward =
+            std::max(metrics.maxFeedforward, feedforward_[k].lpNorm<Eigen::Infinity>());
+      }
+    }
+
+    if (iter == 0) {
+      firstFeedforward = metrics.maxFeedforward;
+    }
+    // Backtracking line search on the merit of the true (nonlinear) rollout.
+    start = std::chrono::steady_clock::now();
+    bool accepted = false;
+    bool anyRolloutOk = false;
+    scalar_t bestTrialChange = std::numeric_limits<scalar_t>::infinity();
+    for (scalar_t alpha = 1.0; alpha >= settings_.minStepSize; alpha *= settings_.backtrack) {
+      if (!rollout(x0, alpha, false, trial_)) {
+        continue;  // diverged for this step: try a shorter one
+      }
+      anyRolloutOk = true;
+      bestTrialChange = std::min(bestTrialChange, std::abs(trial_.merit - nominal_.merit));
+      if (trial_.merit < nominal_.merit) {
+        metrics.alpha = alpha;
+        accepted = true;
+        break;
+      }
+    }
+    metrics.lineSearchMs = elapsedMs(start);
+    result.timing.lineSearchMs += metrics.lineSearchMs;
+    result.metrics.push_back(metrics);
+    result.iterations = iter + 1;
+    const scalar_t tolerance = settings_.costTolerance * (1.0 + std::abs(nominal_.merit));
+    if (!accepted) {
+      // At the optimum round-off rejects every step: not a failure.
+      // The Riccati ODE models the continuous problem, the line search evaluates its RK4 /
+      // zero-order-hold transcription: their stationary points differ by O(dt). Within that
+      // band no step decreases the discrete merit although the feedforward is not zero; a
+      // failure right after a tiny accepted decrease is this discretization floor.
+      const bool stalled = iter > 0 && (lastRelativeChange <= settings_.stallTolerance ||
+                                        metrics.maxFeedforward <=
+                                            settings_.stallFeedforwardRatio * firstFeedforward);
+      if (metrics.maxFeedforward < settings_.feedforwardTolerance ||
+          (anyRolloutOk && bestTrialChange <= tolerance) || stalled) {
+        result.message = stalled ? "stopped at the discretization floor (last relative merit "
+                                   "change " +
+                                       std::to_string(lastRelativeChange) + ")"
+                                 : "";
+        // The gains of this backward pass belong to the current rollout: publish them.
+        buildPolicy();
+        result.success = true;
+        result.status = SlqStatus::Converged;
+        result.timing.totalMs = elapsedMs(startTotal);
+        return result;
+      }
+      return fail(anyRolloutOk ? SlqStatus::LineSearchFailed : SlqStatus::RolloutDiverged,
+                  anyRolloutOk ? "no step size down to " + std::to_string(settings_.minStepSize) +
+                                     " decreased the merit " + std::to_string(nominal_.merit)
+                               : "every trial rollout diverged: " + message_);
+    }
+    const scalar_t change = nominal_.merit - trial_.merit;
+    lastRelativeChange = change / (1.0 + std::abs(nominal_.merit));
+    std::swap(nominal_, trial_);
+    result.finalCost = nominal_.cost;
+    result.finalMerit = nominal_.merit;
+    result.finalEqualityViolation = nominal_.maxEqualityViolation;
+    buildPolicy();
+    result.success = true;
+    if (change <= tolerance || metrics.maxFeedforward < settings_.feedforwardTolerance) {
+      result.status = SlqStatus::Converged;
+      break;
+    }
+    result.status = SlqStatus::IterationLimit;
+  }
+  result.timing.totalMs = elapsedMs(startTotal);
+  return result;
+}
+
+}  // namespace ocs2
