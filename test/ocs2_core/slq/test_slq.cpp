@@ -346,3 +346,32 @@ TEST(Slq, FailureIsDataAndPreviousPolicyStays) {
   EXPECT_EQ(rs.status, SlqStatus::LineSearchFailed);
   EXPECT_EQ(stuck.policy().inputs[3], reference.inputs[3]);
 }
+
+TEST(SlqVsSqp, UnicycleAroundObstaclesWithRelaxedBarrier) {
+  // Soft inequalities (relaxed barrier 6.18 with the curvature of 6.32, mu = 1, delta = 0.01):
+  // the barrier curvature enters R and Q of eq. (3.14). Both solvers run 50 iterations from the
+  // same start (x0, zero input); neither meets its tight tolerance within them. Measured at
+  // dt = 10 ms: costs -12.03009 vs -12.03133 (1.0e-4 relative), |du0| 3.7e-2 (O(dt): 1.8e-2 at
+  // 5 ms). The cost is held to 1e-3, the first input to 0.1 (not 1e-3: see the report).
+  const TextbookProblem tp = makeTextbookProblem("unicycle");
+  SlqSolver slq(tp.problem, slqSettings(0.01, 50));
+  const SlqResult rs = slq.solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets);
+  ASSERT_TRUE(rs.success) << rs.message;
+  SqpSolver sqp(tp.problem, sqpSettings(0.01, 50));
+  const SqpResult rq = sqp.solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets);
+  ASSERT_TRUE(rq.success) << rq.message;
+  std::printf("  SLQ cost %.6f, SQP cost %.6f, |du0| %.2e, min h %.3e\n", rs.finalCost,
+              rq.finalCost,
+              (slq.policy().inputs[0] - sqp.policy().inputs[0]).lpNorm<Eigen::Infinity>(),
+              rs.metrics.back().minSoftConstraint);
+  EXPECT_LT(std::abs(rs.finalCost - rq.finalCost), 1e-3 * std::abs(rq.finalCost));
+  EXPECT_LT((slq.policy().inputs[0] - sqp.policy().inputs[0]).lpNorm<Eigen::Infinity>(), 0.1);
+  // Stays outside both obstacles along the plan (checked independently of the barrier code).
+  const auto& obstacles = dynamic_cast<const CircularObstacleConstraint&>(
+      tp.problem->softInequalities[0]->constraint());
+  for (const vector_t& x : slq.policy().states) {
+    for (std::size_t i = 0; i < obstacles.radii().size(); ++i) {
+      EXPECT_GT((x.head(2) - obstacles.centres()[i]).norm(), obstacles.radii()[i]);
+    }
+  }
+}
