@@ -18,6 +18,18 @@ bool choleskyInPlace(Block&& block) {
   Eigen::LLT<Eigen::Ref<matrix_t>, Eigen::Lower> llt(block);
   return llt.info() == Eigen::Success;
 }
+
+/// Lower Cholesky factor of a p.s.d. value Hessian into L (zero upper triangle): zero columns for
+/// the directions it does not weigh (a state without cost, a p.s.d. terminal weight). False only
+/// if P is clearly indefinite.
+bool semidefiniteFactor(const matrix_t& P, matrix_t& L) {
+  L = P;
+  const int n = static_cast<int>(L.rows());
+  const bool ok =
+      n == 0 || kernels::choleskyLower(n, L.data(), static_cast<int>(L.outerStride()), 0) < 0;
+  L.triangularView<Eigen::StrictlyUpper>().setZero();
+  return ok;
+}
 }  // namespace
 
 void RiccatiSolver::resize(const OcpQpDims& dims) {
@@ -116,9 +128,7 @@ bool RiccatiSolver::factorizeStageClassical(const OcpQp& qp, int k) {
   P_[k] = Hxx.selfadjointView<Eigen::Lower>();
   pExplicit_[k] = 1;
   factorInH_[k] = 0;
-  L_[k].triangularView<Eigen::Lower>() = Hxx;
-  sqrtValid_[k] = choleskyInPlace(L_[k]) ? 1 : 0;
-  L_[k].triangularView<Eigen::StrictlyUpper>().setZero();
+  sqrtValid_[k] = semidefiniteFactor(P_[k], L_[k]) ? 1 : 0;
   return true;
 }
 
@@ -129,10 +139,8 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
   // Terminal stage: P_N = Q_N.
   P_[N] = qp.stages[N].Q;
   pExplicit_[N] = 1;
-  L_[N] = P_[N];
   factorInH_[N] = 0;
-  sqrtValid_[N] = choleskyInPlace(L_[N]) ? 1 : 0;
-  L_[N].triangularView<Eigen::StrictlyUpper>().setZero();
+  sqrtValid_[N] = semidefiniteFactor(P_[N], L_[N]) ? 1 : 0;
 
   for (int k = N - 1; k >= 0; --k) {
     const OcpQpStage& stage = qp.stages[k];
@@ -161,7 +169,10 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
       fillStageCost(stage, k);
       kernels::syrkLowerNT(nxu, nxNext, 1.0, Nm.data(), static_cast<int>(N_.outerStride()),
                            H.data(), static_cast<int>(H.outerStride()));
-      const int failed = kernels::choleskyLower(nxu, H.data(), static_cast<int>(H.outerStride()));
+      // Input columns need strictly positive pivots (R + B'PB p.d.); the trailing state block is
+      // chol(P_k), which may be only p.s.d. (zero columns).
+      const int failed =
+          kernels::choleskyLower(nxu, H.data(), static_cast<int>(H.outerStride()), nu);
       if (failed < 0) {
         factorInH_[k] = 1;  // L_k is the trailing block of H's factor
         sqrtValid_[k] = 1;
@@ -170,7 +181,7 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
       } else if (failed < nu) {
         ok = false;  // input Hessian not p.d.
       } else {
-        ok = factorizeStageClassical(qp, k);  // P_k only p.s.d.
+        ok = factorizeStageClassical(qp, k);  // P_k indefinite: stage cost indefinite in x
       }
     } else {
       ok = factorizeStageClassical(qp, k);

@@ -11,6 +11,10 @@ namespace {
 constexpr int kMb = 24;
 constexpr int kNb = 4;
 
+/// Relative size (to the original diagonal entry) below which a pivot of a p.s.d. block counts as
+/// zero: the round-off of an elimination over n <= a few hundred columns is ~n eps.
+constexpr double kSemidefinitePivotTolerance = 1e-12;
+
 /// C(MB x NB) += alpha * sum_{p in [p0, p1)} A(:, p) * b(j, p), with b(j, p) = B[j*bsj + p*bsp].
 template <int MB, int NB>
 inline void microKernel(int p0, int p1, double alpha, const double* A, int lda, const double* B,
@@ -123,9 +127,14 @@ void syrkLowerNT(int n, int k, double alpha, const double* A, int lda, double* C
   blockLoop(0, n, n, k, alpha, A, lda, A, 1, lda, C, ldc, false, true, false);
 }
 
-int choleskyLower(int n, double* A, int lda) {
+int choleskyLower(int n, double* A, int lda, int firstSemidefinite) {
   for (int j0 = 0; j0 < n; j0 += kNb) {
     const int nb = n - j0 < kNb ? n - j0 : kNb;
+    // Diagonal entries before any elimination: the scale of the round-off in their pivots.
+    double originalDiagonal[kNb];
+    for (int j = 0; j < nb; ++j) {
+      originalDiagonal[j] = A[(j0 + j) + static_cast<long>(j0 + j) * lda];
+    }
     // Left-looking panel update: A(j0:n, j0:j0+nb) -= A(j0:n, 0:j0) A(j0:j0+nb, 0:j0)'.
     if (j0 > 0) {
       // Rows from the start of the row block holding the diagonal: full register blocks; the
@@ -153,6 +162,18 @@ int choleskyLower(int n, double* A, int lda) {
         }
       }
       const double d = colj[j];
+      if (j >= firstSemidefinite) {
+        // A p.s.d. trailing block: a pivot at round-off level of its original diagonal is an
+        // exact zero (a direction the value function does not see). Its column of the factor is
+        // zero, so L L' is the p.s.d. matrix up to round-off and later pivots are unaffected.
+        const double roundOff = kSemidefinitePivotTolerance * originalDiagonal[j - j0];
+        if (d <= roundOff && d >= -roundOff) {
+          for (int i = j; i < n; ++i) {
+            colj[i] = 0.0;
+          }
+          continue;
+        }
+      }
       if (!(d > 0.0)) {
         return j;
       }

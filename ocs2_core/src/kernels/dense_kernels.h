@@ -19,8 +19,12 @@ void syrkLowerNT(int n, int k, double alpha, const double* A, int lda, double* C
 
 /// In-place lower Cholesky of the n x n column-major matrix (lower triangle read and written;
 /// entries above the diagonal may be overwritten with garbage).
-/// Returns -1 on success, else the first column whose pivot is not positive.
-int choleskyLower(int n, double* A, int lda);
+/// Columns j >= firstSemidefinite may belong to a positive SEMI-definite trailing block: a pivot
+/// within round-off of zero (relative to the column's original diagonal entry) gives a zero
+/// column of the factor instead of a failure. Earlier columns need strictly positive pivots.
+/// Returns -1 on success, else the first column whose pivot is not positive (or, in the
+/// semi-definite part, clearly negative).
+int choleskyLower(int n, double* A, int lda, int firstSemidefinite);
 
 }  // namespace ocs2::kernels
 

@@ -16,9 +16,12 @@ struct QpStatus {
 
 /// Backward Riccati recursion + forward pass for the equality-only OcpQp (inequality rows are
 /// ignored here; see InteriorPointSolver). Stage Hessians are factorized with the "square-root"
-/// variant where P_{k+1} is positive definite (P = L L': H = [R S;S' Q] + (L'[B A])'(L'[B A])
-/// by a symmetric rank update, then one in-place Cholesky of H gives L_u, L_xu and L_k), and the
-/// classical variant (H += [B A]'P[B A]) otherwise, e.g. for a p.s.d. terminal weight.
+/// variant (P = L L': H = [R S;S' Q] + (L'[B A])'(L'[B A]) by a symmetric rank update, then one
+/// in-place Cholesky of H gives L_u, L_xu and L_k). Value Hessians may be only p.s.d. (states
+/// without cost, p.s.d. terminal weights, the rank-deficient barrier terms of interior-point
+/// Newton systems): L then has zero columns for pivots at round-off level, so P_k = L_k L_k' stays
+/// p.s.d. and R + B'PB = R + (L'B)'(L'B) stays p.d. whenever R is. The classical variant
+/// (H += [B A]'P[B A]) remains for a stage cost that is indefinite in x (P_k not p.s.d.).
 ///
 /// All storage is allocated by the constructor (or resize) for one OcpQpDims; solve() performs
 /// no heap allocation. Not thread-safe: one solver per thread.
@@ -48,7 +51,7 @@ class RiccatiSolver {
 
  private:
   OcpQpDims dims_;
-  /// Classical step for stage k (P_{k+1} only p.s.d., or P_k not p.d. in the fast path).
+  /// Classical step for stage k (P_{k+1} indefinite, or P_k not p.s.d. in the square-root path).
   bool factorizeStageClassical(const OcpQp& qp, int k);
   void fillStageCost(const OcpQpStage& stage, int k);
   /// Lower Cholesky factor of P_k: the trailing block of H_k's factor, or L_k.
