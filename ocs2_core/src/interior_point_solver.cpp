@@ -7,6 +7,19 @@
 
 namespace ocs2 {
 
+namespace {
+/// Mean complementarity s'z / m of the iterate (s, z) + alpha (ds, dz).
+scalar_t complementarityAfterStep(const std::vector<vector_t>& s, const std::vector<vector_t>& z,
+                                  const std::vector<vector_t>& ds, const std::vector<vector_t>& dz,
+                                  scalar_t alpha, int totalRows) {
+  scalar_t sum = 0.0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    sum += (s[k] + alpha * ds[k]).dot(z[k] + alpha * dz[k]);
+  }
+  return sum / static_cast<scalar_t>(totalRows);
+}
+}  // namespace
+
 void InteriorPointSolver::resize(const OcpQpDims& dims, InteriorPointSettings settings) {
   settings_ = settings;
   dims_ = dims;
@@ -94,8 +107,12 @@ QpStatus InteriorPointSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {
           index = j;
         }
       }
-      boxIndex_[k][i] = nonzeros == 1 ? index : -1;
-      allBox = allBox && nonzeros == 1;
+      // A box row bounds one input alone: a row with state entries is general even if its
+      // input part has a single entry (its Cx part enters Q, S, q through hasStateRows_ anyway,
+      // but the classification must not depend on that).
+      const bool box = nonzeros == 1 && (st.Cx.cols() == 0 || st.Cx.row(i).isZero(0.0));
+      boxIndex_[k][i] = box ? index : -1;
+      allBox = allBox && box;
     }
     allBox_[k] = allBox ? 1 : 0;
   }
@@ -115,6 +132,17 @@ QpStatus InteriorPointSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {
     sol.z[k].setOnes();
   }
   const scalar_t m = static_cast<scalar_t>(totalRows_);
+  scalar_t dataScale = 1.0;
+  for (int k = 0; k <= N; ++k) {
+    const OcpQpStage& st = qp.stages[k];
+    dataScale = std::max(dataScale, st.q.lpNorm<Eigen::Infinity>());
+    if (dims_.nu[k] > 0) {
+      dataScale = std::max(dataScale, st.r.lpNorm<Eigen::Infinity>());
+    }
+    if (dims_.nc[k] > 0) {
+      dataScale = std::max(dataScale, st.c.lpNorm<Eigen::Infinity>());
+    }
+  }
 
   for (int iter = 1; iter <= settings_.maxIterations; ++iter) {
     // Residuals of the current iterate (recomputed every iteration: no drift from round-off
@@ -131,7 +159,20 @@ QpStatus InteriorPointSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {
       status.message = "interior point: non-finite iterate";
       return status;
     }
-    if (mu < settings_.muTolerance && residual < settings_.tolerance) {
+    // Tolerances relative to the problem's scale: the residuals' round-off floor grows with the
+    // magnitudes of gradients, row offsets and multipliers (slack weights of 1e4 give z ~ 1e4),
+    // and an absolute mu target would then drive s to ~1e-20 and W = z/s far beyond what the
+    // Newton systems can resolve in double precision.
+    scalar_t scale = dataScale;
+    scalar_t multiplierScale = 1.0;
+    for (int k = 0; k <= N; ++k) {
+      scale = std::max(scale, sol.lambda[k].lpNorm<Eigen::Infinity>());
+      if (dims_.nc[k] > 0) {
+        multiplierScale = std::max(multiplierScale, sol.z[k].lpNorm<Eigen::Infinity>());
+      }
+    }
+    scale = std::max(scale, multiplierScale);
+    if (mu < settings_.muTolerance * multiplierScale && residual < settings_.tolerance * scale) {
       return status;
     }
     buildNewtonSystem(qp, sol);
@@ -166,7 +207,20 @@ QpStatus InteriorPointSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {
       rc_[k].array() -= sigma * mu;
     }
     solveNewtonStep(qp, sol);
-    const scalar_t alpha = std::min(1.0, settings_.fractionToBoundary * maxStep(sol));
+    scalar_t alpha = std::min(1.0, settings_.fractionToBoundary * maxStep(sol));
+    if (complementarityAfterStep(sol.s, sol.z, ds_, dz_, alpha, totalRows_) >= mu) {
+      // Mehrotra's second-order term can make the combined step increase s'z (it then cycles
+      // between the bounds of a row pair): fall back to the plain centered Newton step.
+      const scalar_t sigmaSafe = std::max(sigma, 0.5);
+      for (int k = 0; k <= N; ++k) {
+        if (dims_.nc[k] == 0)
+          continue;
+        rc_[k] = sol.s[k].cwiseProduct(sol.z[k]);
+        rc_[k].array() -= sigmaSafe * mu;
+      }
+      solveNewtonStep(qp, sol);
+      alpha = std::min(1.0, settings_.fractionToBoundary * maxStep(sol));
+    }
     for (int k = 0; k <= N; ++k) {
       sol.x[k] += alpha * trial_.x[k];
       sol.lambda[k] += alpha * trial_.lambda[k];

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "kkt_reference.h"
+#include "ocp_qp_file.h"
 #include "ocs2_core/qp/interior_point_solver.h"
 #include "ocs2_core/qp/random_ocp_qp.h"
 
@@ -57,6 +58,36 @@ void checkAgainstActiveSetOracle(const OcpQp& qp, const OcpQpSolution& sol) {
   EXPECT_LT(res.max(), 1e-7);
 }
 
+/// Copy of an unconstrained random QP sized for `dims` (rows zero, to be filled), with gradients
+/// scaled up so that rows become active.
+OcpQp withRowSlots(const OcpQp& plain, const OcpQpDims& dims) {
+  OcpQp constrained;
+  constrained.resize(dims);
+  for (int k = 0; k <= plain.horizon(); ++k) {
+    OcpQpStage& s = constrained.stages[k];
+    const OcpQpStage& o = plain.stages[k];
+    s.A = o.A;
+    s.B = o.B;
+    s.b = o.b;
+    s.Q = o.Q;
+    s.R = o.R;
+    s.S = o.S;
+    s.q = o.q * 3.0;
+    s.r = o.r * 3.0;
+  }
+  return constrained;
+}
+
+/// Interior-point solve (must converge) followed by the active-set oracle check.
+void solveAndCheckAgainstOracle(const OcpQp& qp, OcpQpSolution& sol) {
+  InteriorPointSolver solver(qp.dims());
+  sol.resize(qp.dims());
+  const QpStatus status = solver.solve(qp, sol);
+  ASSERT_TRUE(status.success) << status.message;
+  std::cout << "iterations " << status.iterations << "\n";
+  checkAgainstActiveSetOracle(qp, sol);
+}
+
 }  // namespace
 
 TEST(InteriorPointSolver, BoxConstrainedInputsMatchActiveSetOracle) {
@@ -83,19 +114,9 @@ TEST(InteriorPointSolver, GeneralStateInputRowsMatchActiveSetOracle) {
   OcpQpDims dims = OcpQpDims::uniform(N, nx, nu, m);
   OcpQp qp = makeRandomOcpQp(OcpQpDims::uniform(N, nx, nu, 0), rng);
   std::uniform_real_distribution<double> U(-1, 1);
-  OcpQp constrained;
-  constrained.resize(dims);
+  OcpQp constrained = withRowSlots(qp, dims);
   for (int k = 0; k <= N; ++k) {
     OcpQpStage& s = constrained.stages[k];
-    const OcpQpStage& o = qp.stages[k];
-    s.A = o.A;
-    s.B = o.B;
-    s.b = o.b;
-    s.Q = o.Q;
-    s.R = o.R;
-    s.S = o.S;
-    s.q = o.q * 3.0;
-    s.r = o.r * 3.0;
     for (int i = 0; i < s.Cx.size(); ++i)
       s.Cx.data()[i] = U(rng);
     for (int i = 0; i < s.Cu.size(); ++i)
@@ -103,12 +124,8 @@ TEST(InteriorPointSolver, GeneralStateInputRowsMatchActiveSetOracle) {
     s.c.setConstant(0.5);  // x = 0, u = 0 strictly feasible
   }
   constrained.x0 = qp.x0 * 0.1;
-  InteriorPointSolver solver(dims);
   OcpQpSolution sol;
-  sol.resize(dims);
-  const QpStatus status = solver.solve(constrained, sol);
-  ASSERT_TRUE(status.success) << status.message;
-  checkAgainstActiveSetOracle(constrained, sol);
+  solveAndCheckAgainstOracle(constrained, sol);
 }
 
 TEST(InteriorPointSolver, WithoutRowsEqualsRiccati) {
@@ -121,4 +138,61 @@ TEST(InteriorPointSolver, WithoutRowsEqualsRiccati) {
   ASSERT_TRUE(ipm.solve(qp, a).success);
   const OcpQpSolution ref = test::solveKktWithUmfpack(qp);
   EXPECT_LT((a.u[3] - ref.u[3]).norm(), 1e-10);
+}
+
+// Regression (segway CLF-NMPC report): rows Cx x + Cu u + c >= 0 whose input part has exactly
+// one nonzero but whose state part is nonzero are general rows, not input bounds. Every stage
+// has only such rows (the case a per-stage "all box rows" shortcut would take).
+TEST(InteriorPointSolver, SingleInputEntryRowsWithStatePartMatchActiveSetOracle) {
+  std::mt19937 rng(13);
+  const int N = 12, nx = 4, nu = 2, m = 3;
+  const OcpQpDims plain = OcpQpDims::uniform(N, nx, nu, 0);
+  OcpQpDims dims = OcpQpDims::uniform(N, nx, nu, m);
+  dims.nc[N] = 0;
+  const OcpQp qp = makeRandomOcpQp(plain, rng);
+  std::uniform_real_distribution<double> U(-1, 1);
+  OcpQp constrained = withRowSlots(qp, dims);
+  for (int k = 0; k <= N; ++k) {
+    OcpQpStage& s = constrained.stages[k];
+    if (k == N) {
+      continue;
+    }
+    for (int i = 0; i < s.Cx.size(); ++i) {
+      s.Cx.data()[i] = U(rng);
+    }
+    s.Cu.setZero();
+    s.Cu(0, 0) = 1.0;
+    s.Cu(1, 1) = -1.0;
+    s.Cu(2, 0) = 0.5;
+    s.c.setConstant(0.3);  // x = 0, u = 0 strictly feasible
+  }
+  constrained.x0 = qp.x0 * 0.1;
+  OcpQpSolution sol;
+  solveAndCheckAgainstOracle(constrained, sol);
+  // The state parts matter: the solution violates the rows once they are dropped.
+  double worstWithoutStatePart = 0.0;
+  for (int k = 0; k < N; ++k) {
+    const OcpQpStage& s = constrained.stages[k];
+    const vector_t full = s.Cx * sol.x[k] + s.Cu * sol.u[k] + s.c;
+    EXPECT_GT(full.minCoeff(), -1e-9) << k;
+    worstWithoutStatePart =
+        std::max(worstWithoutStatePart, (s.Cx * sol.x[k]).cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(worstWithoutStatePart, 1e-2);
+}
+
+// Regression with QPs recorded from the segway CLF-NMPC (report of issue 11):
+//  - NMPC-beta (N 10, slack z = Z = 1000), first SQP iteration: Mehrotra's combined step
+//    increased s'z every other iteration and cycled between the bounds of u_0 (no convergence in
+//    50 iterations); the centered fallback step makes it converge.
+//  - LLS-N (N 10, Z = 1e4), SQP iteration 5: with multipliers ~1e4 the residuals' round-off
+//    floor is ~1e-9, so the absolute tolerances kept iterating until W = z/s ~ 1e25 broke the
+//    Newton systems; the tolerances are now relative to the problem's scale.
+// Both against the active-set oracle.
+TEST(InteriorPointSolver, RecordedSegwayQpsMatchActiveSetOracle) {
+  for (const char* name : {"nmpc_beta_qp.txt", "lls_n_qp.txt"}) {
+    std::cout << name << ":\n";
+    OcpQpSolution sol;
+    solveAndCheckAgainstOracle(test::loadOcpQp(test::dataFile(name)), sol);
+  }
 }

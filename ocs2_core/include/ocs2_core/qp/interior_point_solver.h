@@ -8,8 +8,12 @@ namespace ocs2 {
 
 struct InteriorPointSettings {
   int maxIterations = 50;
-  scalar_t tolerance = 1e-9;     ///< on the max-abs KKT residuals (stationarity, rows, dynamics)
-  scalar_t muTolerance = 1e-12;  ///< on the complementarity mu = s.z/m
+  /// On the max-abs KKT residuals (stationarity, rows, dynamics), relative to the problem's scale
+  /// max(1, |q|, |r|, |c|, |lambda|, |z|) (their round-off floor grows with it).
+  scalar_t tolerance = 1e-9;
+  /// On the complementarity mu = s.z/m, relative to max(1, |z|): an absolute target with large
+  /// multipliers would drive W = z/s beyond what the Newton systems resolve in double precision.
+  scalar_t muTolerance = 1e-12;
   scalar_t fractionToBoundary = 0.995;
 };
 
@@ -22,7 +26,10 @@ struct InteriorPointSettings {
 /// and dynamics offsets rb (residuals of the current iterate), where rc = s z (predictor) or
 /// s z + ds_aff dz_aff - sigma mu (corrector); then ds = C dw + rp, dz = -(rc + z ds)/s.
 /// Residuals are recomputed each iteration, so round-off of the late, ill-conditioned Newton
-/// systems does not accumulate. Rows with a single input entry (box rows) update only the diagonal.
+/// systems does not accumulate. If Mehrotra's combined step would not decrease s'z, the plain
+/// centered step (sigma >= 0.5, no second-order term) is taken instead: the combined step can
+/// otherwise cycle between the two bounds of an input. Rows with a single input entry and no
+/// state entries (box rows) update only the diagonal of R.
 /// Workspace allocated once per OcpQpDims; solve() performs no heap allocation.
 class InteriorPointSolver {
  public:
