@@ -203,9 +203,13 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
       return;
     const BasePose p = baseAt(t);
     const auto& hip = hipsInBase_[static_cast<std::size_t>(leg)];
-    const Eigen::Vector3d hipWorld(p.x + std::cos(p.yaw) * hip.x() - std::sin(p.yaw) * hip.y(),
-                                   p.y + std::sin(p.yaw) * hip.x() + std::cos(p.yaw) * hip.y(),
-                                   nominal.z() + settings_.nominalHeight);
+    const Eigen::Vector3d hipWorld(
+        p.x + std::cos(p.yaw) * hip.x() - std::sin(p.yaw) * hip.y(),
+        p.y + std::sin(p.yaw) * hip.x() + std::cos(p.yaw) * hip.y(),
+        // Hip height for f_kin: never below the measured base
+        // (a nominal foothold on the floor of a gap must not lower
+        // the hip with it, or the 1 m deep floor wins (6.13)).
+        std::max(nominal.z() + settings_.nominalHeight, x[S::kPosition + 2]));
     // f_kin of (6.13): penalize leg extension beyond the threshold.
     const double wKin = settings_.kinematicWeight, maxExt = settings_.maxLegExtension;
     perception::FootholdPenalty penalty = [hipWorld, wKin, maxExt](const Eigen::Vector3d& c) {
@@ -332,9 +336,18 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     const double c = std::cos(p.yaw), s = std::sin(p.yaw);
-    for (const auto& hip : hipsInBase_) {
+    for (int l = 0; l < kNumLegs; ++l) {
+      const Eigen::Vector3d& hip = hipsInBase_[static_cast<std::size_t>(l)];
       const double hx = p.x + c * hip.x() - s * hip.y(), hy = p.y + s * hip.x() + c * hip.y();
-      const double hz = torsoHeight(terrain, fallback, hx, hy) + settings_.nominalHeight;
+      // The torso layer sees the floor of gaps (stepping stones: 1 m below the stones), so the
+      // hip is never planned lower than its leg's planned foothold (the stone it stands on or
+      // the higher end of its swing): without this floor the plane fit tilts the base by
+      // ~0.7 rad over a gap and the plan diverges.
+      const FootPhase& phase = feet->phaseAt(l, t);
+      const double footholdZ =
+          phase.contact ? phase.touchdown.z() : std::max(phase.liftoff.z(), phase.touchdown.z());
+      const double hz =
+          std::max(torsoHeight(terrain, fallback, hx, hy), footholdZ) + settings_.nominalHeight;
       const Eigen::Vector3d row(1.0, hip.x(), hip.y());
       H += row * row.transpose();
       g += row * hz;
