@@ -18,4 +18,9 @@ if(TARGET pmpc_sim)
   list(APPEND PMPC_CLI_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_plan.cpp
                                ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_mpc.cpp)
   list(APPEND PMPC_CLI_LIBRARIES pmpc_locomotion pmpc_sim)
+  # The stepping-stones plan test uses the simulator's scene generator as ground truth.
+  if(TARGET test_locomotion)
+    target_link_libraries(test_locomotion pmpc_sim)
+    target_compile_definitions(test_locomotion PRIVATE PMPC_LOCOMOTION_WITH_SIM)
+  endif()
 endif()

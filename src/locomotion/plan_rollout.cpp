@@ -111,6 +111,11 @@ PlanRolloutResult runPlanRollout(LocomotionMpc& mpc, const Eigen::VectorXd& init
       if (h >= -settings.footholdTolerance)
         ++result.stanceInside;
       result.worstFootholdViolation = std::max(result.worstFootholdViolation, -h);
+      if (settings.groundTruthHeight) {
+        result.worstStanceHeightError =
+            std::max(result.worstStanceHeightError,
+                     std::abs(foot.z() - settings.groundTruthHeight(foot.x(), foot.y())));
+      }
     }
   }
   result.finalState = X;

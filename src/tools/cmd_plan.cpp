@@ -95,6 +95,7 @@ int runPlan(const std::vector<std::string>& args) {
   PlanRolloutSettings rollout;
   rollout.duration = duration;
   rollout.flatGroundHeight = groundAtStart;
+  rollout.groundTruthHeight = [&scene](double x, double y) { return scene.heightAt(x, y); };
   pmpc::cli::progress("plan", "planning " + std::to_string(duration) + " s of '" +
                                   parser.getString("gait") + "' on '" + terrainName + "'");
   const PlanRolloutResult plan = runPlanRollout(mpc, X, command, rollout);
@@ -117,6 +118,8 @@ int runPlan(const std::vector<std::string>& args) {
       plan.stanceChecks > 0 ? static_cast<double>(plan.stanceInside) / plan.stanceChecks : 1.0;
   result["stance_foothold_checks"] = plan.stanceChecks;
   result["worst_foothold_violation_m"] = plan.worstFootholdViolation;
+  // Stance feet vs the scene's true height (a foot over a gap would show the gap depth).
+  result["worst_stance_height_error_m"] = plan.worstStanceHeightError;
   // Knee sphere (r = 0.08 m) clearance: SDF of the scene, or height above flat ground.
   result["min_knee_sdf_clearance_m"] = plan.minKneeClearance;
   result["max_dynamics_violation"] = plan.maxDynamicsViolation;  // RK2 defect of the plan

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -17,6 +18,9 @@ struct PlanRolloutSettings {
   double footholdTolerance = 0.01;  ///< a stance foot counts as inside up to this [m]
   double kneeRadius = 0.08;         ///< knee collision sphere r_c [m] (DESIGN.md)
   double flatGroundHeight = 0.0;    ///< ground for the knee clearance without an SDF [m]
+  /// Optional true terrain height h(x, y) (e.g. the simulator scene): stance feet are compared
+  /// with it (PlanRolloutResult::worstStanceHeightError).
+  std::function<double(double, double)> groundTruthHeight;
 };
 
 /// What the planning loop measured.
@@ -32,6 +36,9 @@ struct PlanRolloutResult {
   double maxTheta = 0.0;                    ///< theta (6.36) reported by the solver
   long stanceChecks = 0, stanceInside = 0;  ///< stance feet vs their foothold half-spaces
   double worstFootholdViolation = 0.0;      ///< max over stance checks of -min(A p + b) [m]
+  /// max over stance feet (with planned regions) of |z_foot - h_true(x, y)| [m]; 0 without
+  /// groundTruthHeight. A foot over a gap shows as ~ the gap depth.
+  double worstStanceHeightError = 0.0;
   /// min over ticks and knees of d_SDF(knee) - r_c (height above flat ground without an SDF).
   double minKneeClearance = std::numeric_limits<double>::infinity();
   double maxHorizontalDeviation = 0.0;  ///< max |p_xy(t) - p_xy(0)| [m]
