@@ -61,12 +61,10 @@ TEST(ClfNmpc, HardClfConstraintHoldsAtTheFirstNodeForAllClfVariants) {
   }
 }
 
-// DISABLED: after 7-12 full SQP iterations from x_k = x_hat, ocs2_core's Riccati recursion
-// reports "R + B'PB is not positive definite" for a QP whose input Hessian is p.d. by
-// construction (R = diag(1, Z), P psd): loss of accuracy in the square-root factorization of
-// ill-conditioned interior-point Newton systems. Reported in the issue-11 report; enable once
-// fixed.
-TEST(ClfNmpc, DISABLED_ConvergedLevelSetSolutionsSatisfyTheirRows) {
+// Was disabled: after 7-12 full SQP iterations ocs2_core's Riccati recursion reported
+// "R + B'PB is not positive definite" on ill-conditioned interior-point Newton systems; fixed in
+// ocs2_core (p.s.d. square-root recursion, scale-relative interior-point tolerances).
+TEST(ClfNmpc, ConvergedLevelSetSolutionsSatisfyTheirRows) {
   const SegwayParameters model;
   const SegwayClf clf(model, ClfSettings{});
   const double thetaE = equilibriumPitch(model);
