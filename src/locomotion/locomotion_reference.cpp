@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Dense>
@@ -336,18 +337,20 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+    // The torso layer sees the floor of gaps (stepping stones: 1 m below the stones): the hips
+    // are never planned lower than the lowest planned foothold at this time (the stones). One
+    // floor for all hips, so that legs on different steps do not tilt the base (stairs).
+    double footholdFloor = std::numeric_limits<double>::infinity();
     for (int l = 0; l < kNumLegs; ++l) {
-      const Eigen::Vector3d& hip = hipsInBase_[static_cast<std::size_t>(l)];
-      const double hx = p.x + c * hip.x() - s * hip.y(), hy = p.y + s * hip.x() + c * hip.y();
-      // The torso layer sees the floor of gaps (stepping stones: 1 m below the stones), so the
-      // hip is never planned lower than its leg's planned foothold (the stone it stands on or
-      // the higher end of its swing): without this floor the plane fit tilts the base by
-      // ~0.7 rad over a gap and the plan diverges.
       const FootPhase& phase = feet->phaseAt(l, t);
-      const double footholdZ =
-          phase.contact ? phase.touchdown.z() : std::max(phase.liftoff.z(), phase.touchdown.z());
+      footholdFloor =
+          std::min(footholdFloor, phase.contact ? phase.touchdown.z()
+                                                : std::min(phase.liftoff.z(), phase.touchdown.z()));
+    }
+    for (const auto& hip : hipsInBase_) {
+      const double hx = p.x + c * hip.x() - s * hip.y(), hy = p.y + s * hip.x() + c * hip.y();
       const double hz =
-          std::max(torsoHeight(terrain, fallback, hx, hy), footholdZ) + settings_.nominalHeight;
+          std::max(torsoHeight(terrain, fallback, hx, hy), footholdFloor) + settings_.nominalHeight;
       const Eigen::Vector3d row(1.0, hip.x(), hip.y());
       H += row * row.transpose();
       g += row * hz;
