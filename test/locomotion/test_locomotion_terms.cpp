@@ -318,3 +318,42 @@ TEST(SpecialisedCosts, MatchTheGenericLeastSquaresAndBarrierCosts) {
     expectSameQuadraticModel(direct, generic, limits, t);
   }
 }
+
+// The fixture has no segmented terrain (no foothold rows): give the stance phases a polygon.
+TEST(FootholdConstraint, HalfSpaceRowsAndJacobiansMatchFiniteDifferences) {
+  Fixture fx;
+  auto feet = std::make_shared<FootReferences>(*fx.holder->feet);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> A(4, 3);
+  A << 1, 0, 0, -1, 0, 0, 0, 1, 0.1, 0, -1, 0.1;
+  const Eigen::Vector4d b(0.3, 0.2, 0.25, 0.15);
+  for (auto& phases : feet->legs) {
+    for (auto& phase : phases) {
+      phase.halfSpaceA = A;
+      phase.halfSpaceB = b;
+    }
+  }
+  auto holder = std::make_shared<ReferenceHolder>();
+  holder->feet = feet;
+  Fixture withPolygons = fx;
+  withPolygons.holder = holder;
+  FootholdConstraint foothold(robot(), holder);
+  ocs2::StageInfo info;
+  info.time = 0.1;
+  info.mode = fx.modes.modeAt(0.1);  // LF + RH in stance: 2 x 4 rows
+  ASSERT_EQ(foothold.numConstraints(info), 8);
+  checkConstraint(foothold, withPolygons, 0.1);
+  // Values: A p + b at the stance feet (forward kinematics as the reference).
+  Eigen::VectorXd c;
+  foothold.value(info, fx.x, fx.u, c);
+  const auto& m = *robot()->model;
+  pmpc::model::Data data(m);
+  pmpc::model::forwardKinematics(m, data, toModelConfiguration(fx.x));
+  int row = 0;
+  for (int l : {0, 3}) {
+    const Eigen::Vector3d p =
+        pmpc::model::framePlacement(m, data, robot()->footFrames[static_cast<std::size_t>(l)])
+            .translation;
+    EXPECT_LT((c.segment<4>(row) - (A * p + b)).cwiseAbs().maxCoeff(), 1e-12) << "leg " << l;
+    row += 4;
+  }
+}
