@@ -62,6 +62,11 @@ SqpSolver::SqpSolver(std::shared_ptr<const OptimalControlProblem> problem, SqpSe
     throw std::invalid_argument("SqpSolver: need dt > 0 and maxIterations >= 1");
   }
   scratch_.resize(static_cast<std::size_t>(pool_.numThreads()));
+  // Whichever worker first evaluates a node (dynamic scheduling) must not allocate then.
+  for (WorkerScratch& ws : scratch_) {
+    ws.discretization.resize(problem_->stateDim(), problem_->inputDim());
+    ws.vector.setZero(problem_->stateDim());
+  }
 }
 
 void SqpSolver::reset() {
@@ -97,19 +102,25 @@ void SqpSolver::initializeTrajectories(scalar_t t0, const vector_t& x0,
   const int nu = problem_->inputDim();
   x_.resize(N + 1);
   u_.resize(N + 1);
-  vector_t xGuess, uGuess;
   for (int k = 0; k <= N; ++k) {
     const scalar_t t = grid_[k].time;
     if (hasSolution_ && !policy_.empty()) {
       // Warm start: shift the previous solution (held constant beyond its end).
-      policy_.nominal(std::min(t, policy_.finalTime()), xGuess, uGuess);
+      policy_.nominal(std::min(t, policy_.finalTime()), xGuess_, uGuess_);
     } else {
-      xGuess = x0;
-      uGuess = !targets.empty() && targets.inputs.front().size() == nu ? targets.inputAt(t)
-                                                                       : vector_t::Zero(nu);
+      xGuess_ = x0;
+      if (!targets.empty() && targets.inputs.front().size() == nu) {
+        uGuess_ = targets.inputAt(t);
+      } else {
+        uGuess_.setZero(nu);
+      }
     }
-    x_[k] = xGuess;
-    u_[k] = (k < N && !grid_[k].preEvent) ? uGuess : vector_t(0);
+    x_[k] = xGuess_;
+    if (k < N && !grid_[k].preEvent) {
+      u_[k] = uGuess_;
+    } else {
+      u_[k].resize(0);
+    }
   }
   (void)t0;
   (void)modeSchedule;
@@ -305,14 +316,26 @@ void SqpSolver::buildPolicy() {
 
 SqpResult SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
                            const ModeSchedule& modeSchedule, const TargetTrajectories& targets) {
+  SqpResult result;
+  solve(t0, x0, tf, modeSchedule, targets, result);
+  return result;
+}
+
+void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
+                      const ModeSchedule& modeSchedule, const TargetTrajectories& targets,
+                      SqpResult& result) {
   const auto startTotal = std::chrono::steady_clock::now();
   const OptimalControlProblem& ocp = *problem_;
   if (x0.size() != ocp.stateDim() || !x0.allFinite()) {
     throw std::invalid_argument("SqpSolver::solve: x0 must be finite with stateDim entries");
   }
-  SqpResult result;
+  // Fresh result that keeps the metrics' capacity.
+  std::vector<SqpIterationMetrics> metricsStorage = std::move(result.metrics);
+  metricsStorage.clear();
+  result = SqpResult{};
+  result.metrics = std::move(metricsStorage);
   targets_ = &targets;
-  grid_ = makeTimeGrid(t0, tf, settings_.dt, modeSchedule);
+  makeTimeGrid(t0, tf, settings_.dt, modeSchedule, grid_);
   const int N = static_cast<int>(grid_.size()) - 1;
   initializeTrajectories(t0, x0, modeSchedule, targets);
   resizeForGrid();
@@ -345,7 +368,7 @@ SqpResult SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
                          " (t = " + std::to_string(grid_[k].time) + ")";
         result.metrics.push_back(metrics);
         result.timing.totalMs = elapsedMs(startTotal);
-        return result;
+        return;
       }
       if (!nodeProjectionOk_[k]) {
         result.success = false;
@@ -354,7 +377,7 @@ SqpResult SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
             "equality constraints of node " + std::to_string(k) + " are not of full row rank in u";
         result.metrics.push_back(metrics);
         result.timing.totalMs = elapsedMs(startTotal);
-        return result;
+        return;
       }
     }
 
@@ -397,7 +420,7 @@ SqpResult SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
       result.timing.qpMs += metrics.qpMs;
       result.metrics.push_back(metrics);
       result.timing.totalMs = elapsedMs(startTotal);
-      return result;
+      return;
     }
     const RiccatiSolver& ric = useInteriorPoint_ ? interiorPoint_.riccati() : riccati_;
     scalar_t directional = 0.0;
@@ -454,7 +477,7 @@ SqpResult SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
       result.finalCost = current.cost;
       result.finalTheta = current.theta;
       result.timing.totalMs = elapsedMs(startTotal);
-      return result;
+      return;
     }
     if (!ls.accepted) {
       result.success = false;
@@ -463,7 +486,7 @@ SqpResult SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
       result.finalCost = current.cost;
       result.finalTheta = current.theta;
       result.timing.totalMs = elapsedMs(startTotal);
-      return result;
+      return;
     }
     for (int k = 0; k <= N; ++k) {
       x_[k] += ls.alpha * dx_[k];
@@ -486,7 +509,6 @@ SqpResult SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
     result.success = true;
   }
   result.timing.totalMs = elapsedMs(startTotal);
-  return result;
 }
 
 }  // namespace ocs2

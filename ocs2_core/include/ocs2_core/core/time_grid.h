@@ -24,5 +24,8 @@ struct GridNode {
 /// Throws std::invalid_argument for dt <= 0 or tf <= t0.
 std::vector<GridNode> makeTimeGrid(scalar_t t0, scalar_t tf, scalar_t dt,
                                    const ModeSchedule& modeSchedule);
+/// Same, written into `grid` (its capacity is reused: no allocation for an unchanged size).
+void makeTimeGrid(scalar_t t0, scalar_t tf, scalar_t dt, const ModeSchedule& modeSchedule,
+                  std::vector<GridNode>& grid);
 
 }  // namespace ocs2

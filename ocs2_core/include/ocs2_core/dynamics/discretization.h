@@ -22,6 +22,21 @@ struct DiscretizationWorkspace {
   matrix_t dkdu[4];
   matrix_t dxStagedx;
   matrix_t dxStagedu;
+
+  /// Sizes every member for (nx, nu) up front, so that neither discreteFlow nor
+  /// discreteFlowLinearization allocates on its first call (e.g. by a thread-pool worker that
+  /// first runs them in a later solve).
+  void resize(int nx, int nu) {
+    for (int i = 0; i < 4; ++i) {
+      k[i].setZero(nx);
+      dkdx[i].setZero(nx, nx);
+      dkdu[i].setZero(nx, nu);
+    }
+    xStage.setZero(nx);
+    stage.setZero(nx, nx, nu);
+    dxStagedx.setZero(nx, nx);
+    dxStagedu.setZero(nx, nu);
+  }
 };
 
 /// x_{k+1} = f^d(x_k, u_k) = x_k + integral_{t}^{t+dt} f(x(tau), u_k, tau) dtau   (6.26),

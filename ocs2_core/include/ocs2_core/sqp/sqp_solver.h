@@ -84,6 +84,10 @@ class SqpSolver {
 
   SqpResult solve(scalar_t t0, const vector_t& x0, scalar_t tf, const ModeSchedule& modeSchedule,
                   const TargetTrajectories& targets);
+  /// Same, written into `result` (its metrics' capacity is reused: once the solver has run on the
+  /// grid, a real-time iteration allocates nothing unless a problem term does).
+  void solve(scalar_t t0, const vector_t& x0, scalar_t tf, const ModeSchedule& modeSchedule,
+             const TargetTrajectories& targets, SqpResult& result);
 
   /// Policy of the current primal solution with the feedback gains of the last QP.
   const Policy& policy() const { return policy_; }
@@ -131,6 +135,7 @@ class SqpSolver {
   OcpQp qp_;
   OcpQpDims qpDims_;
   vector_t initialDefect_, trialDefect_;
+  vector_t xGuess_, uGuess_;  ///< initialization scratch (warm start from the policy)
   OcpQpSolution qpSolution_;
   RiccatiSolver riccati_;
   InteriorPointSolver interiorPoint_;
