@@ -41,6 +41,9 @@
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>rviz</exec_depend>
 
+  <!-- experiments (pmpc reproduce segway plots through scripts/plot_segway.py) -->
+  <exec_depend>python3-matplotlib</exec_depend>
+
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>std_srvs</test_depend>
