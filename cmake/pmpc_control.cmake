@@ -8,11 +8,17 @@ if(TARGET ocs2_core AND TARGET pmpc_wbc)
       src/control/momentum_observer.cpp
       src/control/kinematic_state_estimator.cpp
       src/control/wbc_reference_builder.cpp
+      src/control/loopshaped_policy_adapter.cpp
     PUBLIC_LIBS ocs2_core pmpc_wbc pmpc_model)
 
   pmpc_add_gtest(test_control
     SOURCES test/control/test_policy_executor.cpp test/control/test_contact_events.cpp
             test/control/test_wbc_reference_builder.cpp
+            test/control/test_loopshaped_policy_adapter.cpp
+    LIBS pmpc_control)
+  # Own binary: it interposes malloc to count allocations per tick.
+  pmpc_add_gtest(test_control_allocation
+    SOURCES test/control/test_loopshaped_policy_adapter_allocation.cpp
     LIBS pmpc_control)
   # Simulator-data tests (tests may link pmpc_sim; the library does not).
   if(TARGET pmpc_sim)
