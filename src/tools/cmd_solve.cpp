@@ -2,16 +2,62 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "cli/arg_parser.h"
 #include "cli/command_registry.h"
 #include "cli/timing.h"
 #include "ocs2_core/examples/textbook_problems.h"
+#include "ocs2_core/slq/slq_solver.h"
 #include "ocs2_core/sqp/sqp_solver.h"
 #include "sqp_config.h"
 
 namespace {
+
+/// SLQ (thesis ch. 3) on the same problem object: single shooting, so problems with hard
+/// inequalities (cart_pole, input_bounds) are refused with the solver's own message.
+int runSlq(const ocs2::examples::TextbookProblem& tp, int iterations, bool verbose) {
+  ocs2::SlqSettings settings;
+  settings.dt = tp.dt;
+  settings.maxIterations = iterations;
+  std::unique_ptr<ocs2::SlqSolver> solver;
+  try {
+    solver = std::make_unique<ocs2::SlqSolver>(tp.problem, settings);
+  } catch (const std::invalid_argument& e) {
+    throw pmpc::cli::UsageError("--solver slq cannot run problem '" + tp.name + "': " + e.what());
+  }
+  if (!tp.initialGuess.empty()) {
+    solver->setInitialGuess(tp.initialGuess);
+  }
+  pmpc::cli::progress("solve", tp.name + " (slq): " + tp.description);
+  pmpc::cli::Stopwatch watch;
+  const ocs2::SlqResult result = solver->solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets);
+  const double wallMs = watch.elapsedMs();
+  if (verbose) {
+    pmpc::cli::progress("solve", "slq: " + result.message);
+  }
+  nlohmann::json out;
+  out["problem"] = tp.name;
+  out["solver"] = "slq";
+  out["status"] = ocs2::toString(result.status);
+  out["success"] = result.success;
+  out["message"] = result.message;
+  out["cost"] = result.finalCost;
+  out["iterations"] = result.iterations;
+  // Single shooting: the rollout satisfies the dynamics exactly.
+  out["max_dynamics_violation"] = 0.0;
+  out["max_equality_violation"] = result.finalEqualityViolation;
+  out["max_constraint_violation"] = result.finalEqualityViolation;
+  out["wall_ms"] = wallMs;
+  out["lq_ms"] = result.timing.lqMs;
+  out["riccati_ms"] = result.timing.riccatiMs;
+  out["linesearch_ms"] = result.timing.lineSearchMs;
+  const auto& last = solver->policy().states.back();
+  out["final_state"] = std::vector<double>(last.data(), last.data() + last.size());
+  pmpc::cli::printResult(out);
+  return result.success ? 0 : 1;
+}
 
 int runSolve(const std::vector<std::string>& args) {
   std::string names;
@@ -20,8 +66,10 @@ int runSolve(const std::vector<std::string>& args) {
   }
   pmpc::cli::ArgParser parser("solve", "Solves a textbook optimal control problem of ocs2_core.");
   parser.addString("problem", "cart_pole", "problem name: " + names);
-  parser.addString("solver", "sqp", "solver: sqp");
-  parser.addInt("iterations", 100, "", "maximum SQP iterations (1 = one real-time iteration)");
+  parser.addString(
+      "solver", "sqp",
+      "solver: sqp (multiple shooting) or slq (single shooting; no hard inequalities)");
+  parser.addInt("iterations", 100, "", "maximum solver iterations (1 = one real-time iteration)");
   parser.addInt("threads", 1, "", "threads of the LQ approximation");
   parser.addString("integrator", "rk2", "discretization: euler, rk2 or rk4");
   parser.addString("config", "",
@@ -32,8 +80,9 @@ int runSolve(const std::vector<std::string>& args) {
   if (!parser.parse(args)) {
     return 0;
   }
-  if (parser.getString("solver") != "sqp") {
-    throw pmpc::cli::UsageError("--solver: only 'sqp' is available");
+  const std::string solverName = parser.getString("solver");
+  if (solverName != "sqp" && solverName != "slq") {
+    throw pmpc::cli::UsageError("--solver: expected sqp or slq, got '" + solverName + "'");
   }
   if (parser.getInt("iterations") < 1 || parser.getInt("threads") < 1) {
     throw pmpc::cli::UsageError("--iterations and --threads must be >= 1");
@@ -43,6 +92,9 @@ int runSolve(const std::vector<std::string>& args) {
     tp = ocs2::examples::makeTextbookProblem(parser.getString("problem"));
   } catch (const std::invalid_argument& e) {
     throw pmpc::cli::UsageError(std::string("--problem: ") + e.what());
+  }
+  if (solverName == "slq") {
+    return runSlq(tp, parser.getInt("iterations"), parser.getFlag("verbose"));
   }
   ocs2::SqpSettings settings;
   if (!parser.getString("config").empty()) {
@@ -115,6 +167,6 @@ int runSolve(const std::vector<std::string>& args) {
   return result.success ? 0 : 1;
 }
 
-PMPC_REGISTER_COMMAND("solve", "solve a textbook optimal control problem (SQP)", runSolve);
+PMPC_REGISTER_COMMAND("solve", "solve a textbook optimal control problem (SQP or SLQ)", runSolve);
 
 }  // namespace
