@@ -6,18 +6,9 @@
 #include <atomic>
 #include <cstdlib>
 
+#include "../common/malloc_counter.h"  // defines `allocations` (counting malloc)
 #include "perceptive_mpc/control/loopshaped_policy_adapter.h"
 #include "perceptive_mpc/model/robot_description.h"
-
-namespace {
-std::atomic<long> allocations{0};
-}  // namespace
-
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
 
 namespace pmpc::control {
 namespace {

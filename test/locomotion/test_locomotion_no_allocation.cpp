@@ -11,20 +11,10 @@
 #include <utility>
 #include <vector>
 
+#include "../common/malloc_counter.h"  // defines `allocations` (counting malloc)
 #include "ocs2_core/dynamics/discretization.h"
 #include "perceptive_mpc/locomotion/foot_kinematics.h"
 #include "perceptive_mpc/locomotion/locomotion_problem.h"
-
-namespace {
-std::atomic<long> allocations{0};
-}  // namespace
-
-// Eigen's heap matrices call malloc directly and operator new ends in malloc too.
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
 
 using namespace pmpc::locomotion;
 

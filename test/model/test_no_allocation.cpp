@@ -5,26 +5,24 @@
 #include <atomic>
 #include <cstdlib>
 
+#include "../common/malloc_counter.h"  // defines `allocations` (counting malloc)
 #include "model_test_utils.h"
 #include "perceptive_mpc/model/dynamics.h"
 #include "perceptive_mpc/model/frame_derivatives.h"
 #include "perceptive_mpc/model/kinematics.h"
 #include "perceptive_mpc/model/torso_dynamics.h"
 
-namespace {
-std::atomic<long> allocations{0};
-}  // namespace
-
-// Counting interposition of malloc for this test binary (glibc): Eigen's heap matrices call
-// malloc directly and operator new ends in malloc too, so every heap allocation is seen.
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-
 namespace pmpc::model {
 namespace {
+
+// The counter itself must see allocations, or every "allocates nothing" test would pass vacuously.
+TEST(NoAllocation, CounterSeesHeapAllocations) {
+  void* (*volatile allocate)(std::size_t) = std::malloc;  // volatile: the call cannot be elided
+  const long before = allocations.load();
+  void* block = allocate(64);
+  std::free(block);
+  EXPECT_EQ(allocations.load() - before, 1);
+}
 
 TEST(NoAllocation, AlgorithmsAllocateNothingAfterSetup) {
   const Model& model = test::anymalModel();

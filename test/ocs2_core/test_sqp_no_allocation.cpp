@@ -6,20 +6,9 @@
 #include <atomic>
 #include <cstdlib>
 
+#include "../common/malloc_counter.h"  // defines `allocations` (counting malloc)
 #include "ocs2_core/examples/textbook_problems.h"
 #include "ocs2_core/sqp/sqp_solver.h"
-
-namespace {
-std::atomic<long> allocations{0};
-}  // namespace
-
-// Counting interposition of malloc for this test binary (glibc): Eigen's heap matrices call
-// malloc directly and operator new ends in malloc too, so every heap allocation is seen.
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
 
 using namespace ocs2;
 using namespace ocs2::examples;

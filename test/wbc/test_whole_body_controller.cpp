@@ -11,22 +11,12 @@
 
 #include <Eigen/Dense>
 
+#include "../common/malloc_counter.h"  // defines `allocations` (counting malloc)
 #include "../model/model_test_utils.h"
 #include "perceptive_mpc/model/dynamics.h"
 #include "perceptive_mpc/model/euler_zyx.h"
 #include "perceptive_mpc/model/kinematics.h"
 #include "pmpc_wbc/whole_body_controller.h"
-
-namespace {
-std::atomic<long> allocations{0};
-}  // namespace
-
-// Counting interposition of malloc (glibc), as in test/model/test_no_allocation.cpp.
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
 
 namespace pmpc::wbc {
 namespace {
