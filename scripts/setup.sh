@@ -15,7 +15,7 @@ log() { echo "[setup] $*" >&2; }
 
 # ---------------------------------------------------------------- Debian packages
 PACKAGES=(
-  build-essential cmake ccache clang-format git unzip ca-certificates
+  build-essential cmake pkg-config ccache clang-format git unzip ca-certificates
   # catkin + colcon against Debian's ROS 1 (the Debian python3, not a pyenv one)
   catkin python3-catkin-pkg python3-empy python3-nose python3-pip
   colcon python3-colcon-ros python3-colcon-cmake python3-colcon-test-result
@@ -40,6 +40,9 @@ PACKAGES=(
   libtf2-ros-dev librosbag-dev python3-rosbag libpcl-conversions-dev libstd-srvs-dev
   python3-roslaunch python3-rosmaster rosout librostest-dev python3-rostest
   python3-rostopic python3-rosnode ros-robot-state-publisher rviz
+  # Python message modules for genpy's bindings of our msg/ (std/geometry/sensor/nav/viz/tf2)
+  python3-std-msgs python3-geometry-msgs python3-sensor-msgs python3-nav-msgs
+  python3-visualization-msgs python3-tf2-msgs
   # experiments: PNG plots from CSV (scripts/plot_segway.py, run with /usr/bin/python3)
   python3-matplotlib
 )
