@@ -26,7 +26,7 @@ set(PMPC_ROBOT_DATA_DIR "$ENV{HOME}/.cache/perceptive_mpc/example-robot-data-6.0
 # Messages of the ROS layer (msg/); generate_messages must come before catkin_package().
 add_message_files(DIRECTORY msg FILES
   FootContact.msg FootContacts.msg Polygon2D.msg PolygonWithHoles.msg PlanarRegion.msg
-  SegmentedTerrain.msg)
+  SegmentedTerrain.msg PlannedFoothold.msg MpcPlan.msg)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
