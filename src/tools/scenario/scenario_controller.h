@@ -8,6 +8,7 @@
 // Implementations: StandScenarioController (joint PD, stand_scenario_controller.h) and the
 // MPC + WBC controller of pmpc_control (locomotion_scenario_controller.h, LOOP-CTRL).
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -96,5 +97,20 @@ class ScenarioController {
     return std::nullopt;
   }
 };
+
+/// What the loop tells the MPC + WBC controller when it builds it (`pmpc scenario` flags).
+struct LocomotionControllerOptions {
+  std::string locomotionConfig;   ///< locomotion settings YAML; empty: config/locomotion.yaml
+  double controlPeriod = 0.0025;  ///< torques() is called every this [s] (sim control period)
+  double mpcPeriod = 0.01;        ///< updateMpc() is called every this [s] (--mpc-rate)
+  int threads = 1;                ///< MPC worker threads
+  std::string initialGait = "stance";
+};
+
+/// The MPC + WBC controller of pmpc_control behind this interface. Defined in
+/// locomotion_scenario_controller.cpp (LOOP-CTRL); only linked when that file exists, which the
+/// build signals with PMPC_SCENARIO_HAS_LOCOMOTION_CONTROLLER. Bad options: std::invalid_argument.
+std::unique_ptr<ScenarioController> makeLocomotionScenarioController(
+    const LocomotionControllerOptions& options);
 
 }  // namespace pmpc::scenario
