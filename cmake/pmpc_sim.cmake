@@ -45,6 +45,7 @@ if(TARGET pmpc_model)
   target_include_directories(pmpc_sim SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
   pmpc_add_gtest(test_sim_world
     SOURCES test/sim_ode/test_sim_world.cpp test/sim_ode/test_sim_config.cpp
+            test/sim_ode/test_sim_disturbances.cpp
     LIBS ${PMPC_SIM_TEST_LIBS} pmpc_model pmpc_config)
 
   list(APPEND PMPC_CLI_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_scenario_stand.cpp

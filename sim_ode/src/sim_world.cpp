@@ -255,6 +255,10 @@ struct SimWorld::Impl : public RayCaster {
       }
       dJointAddHingeTorque(hinges[j], tau);
     }
+    // ODE bodies sit at their centre of mass: the push acts there, without a torque.
+    if (!externalBaseForce.isZero()) {
+      dBodyAddForce(bodies[0], externalBaseForce.x(), externalBaseForce.y(), externalBaseForce.z());
+    }
     dWorldStep(world, dt);
     const dReal* p = dBodyGetPosition(bodies[0]);
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
@@ -407,6 +411,8 @@ struct SimWorld::Impl : public RayCaster {
   dJointGroupID contactGroup = nullptr;
   std::vector<dBodyID> bodies;
   std::vector<Eigen::Vector3d> comInBody;
+  Eigen::Vector3d externalBaseForce = Eigen::Vector3d::Zero();  ///< world frame [N]
+  double basePayload = 0.0;                                     ///< [kg] at the base CoM
   std::vector<dJointID> hinges;
   std::vector<double> effortLimits;
   std::vector<detail::GeomTag> geomTags;
@@ -437,6 +443,34 @@ const Observation& SimWorld::step(const Eigen::VectorXd& jointTorques) {
 
 void SimWorld::stepPhysics(const Eigen::VectorXd& jointTorques, double dt) {
   impl_->stepPhysics(jointTorques, dt);
+}
+
+void SimWorld::setExternalBaseForce(const Eigen::Vector3d& forceWorld) {
+  if (!forceWorld.allFinite()) {
+    throw std::invalid_argument("simulation: external base force must be finite");
+  }
+  impl_->externalBaseForce = forceWorld;
+}
+
+const Eigen::Vector3d& SimWorld::externalBaseForce() const {
+  return impl_->externalBaseForce;
+}
+
+void SimWorld::setBasePayload(double mass) {
+  if (!std::isfinite(mass) || mass < 0.0) {
+    throw std::invalid_argument("simulation: base payload must be a finite mass >= 0 kg, got " +
+                                std::to_string(mass));
+  }
+  dMass baseMass;
+  dBodyGetMass(impl_->bodies[0], &baseMass);
+  // A point mass at the base's centre of mass: adds mass, no rotational inertia about the CoM.
+  baseMass.mass += mass - impl_->basePayload;
+  dBodySetMass(impl_->bodies[0], &baseMass);
+  impl_->basePayload = mass;
+}
+
+double SimWorld::basePayload() const {
+  return impl_->basePayload;
 }
 
 const Observation& SimWorld::observation() const {

@@ -42,6 +42,17 @@ class SimWorld {
   /// Advances exactly one physics substep (for the forward-dynamics checks).
   void stepPhysics(const Eigen::VectorXd& jointTorques, double dt);
 
+  /// External push on the base (e.g. a lateral impulse in `pmpc scenario push`): this world-frame
+  /// force [N] acts at the base's centre of mass during every physics substep until it is set
+  /// again (zero: none). Kept across reset(). Non-finite: std::invalid_argument.
+  void setExternalBaseForce(const Eigen::Vector3d& forceWorld);
+  const Eigen::Vector3d& externalBaseForce() const;
+  /// Unmodelled payload [kg], a point mass at the base's centre of mass (model-mismatch
+  /// experiments: the controllers keep pmpc_model's masses). Replaces the previous payload; kept
+  /// across reset(). Negative or non-finite: std::invalid_argument.
+  void setBasePayload(double mass);
+  double basePayload() const;
+
   const Observation& observation() const;
   double time() const;
   const SimConfig& config() const;
