@@ -1,9 +1,10 @@
 # ODE simulation (pmpc_sim). Read by pmpc_sim's loadSimSettings(); every key is required.
 
 control_period: 0.0025    # one lockstep step() = the 400 Hz controller tick [s]
-# Physics steps per control period (dt = control_period / substeps). 2 -> 1.25 ms: the standing
-# sink depth matches (m g / 4) / kp within 1 % on every preset (test_sim_world) at ~20x real time.
-substeps: 2
+# Physics steps per control period (dt = control_period / substeps). 3 -> 0.833 ms = 1.2 kHz
+# (DESIGN.md: physics >= 1 kHz); the standing sink depth matches (m g / 4) / kp within 1 % on
+# every preset (test_sim_world).
+substeps: 3
 
 ground:
   preset: hard            # hard {1e6, 100} | medium {1e5, 50} | soft {1e4, 30} (thesis Table 2.1) | custom

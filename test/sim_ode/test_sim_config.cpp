@@ -41,7 +41,7 @@ std::string errorFor(const std::string& from, const std::string& to) {
 TEST(SimConfig, ShippedFileLoads) {
   const SimSettings settings = loadSimSettings();
   EXPECT_EQ(settings.sim.controlPeriod, 0.0025);
-  EXPECT_EQ(settings.sim.substeps, 2);
+  EXPECT_EQ(settings.sim.substeps, 3);
   EXPECT_EQ(settings.groundPreset, "hard");
   EXPECT_EQ(settings.sim.ground.kp, 1e6);
   ASSERT_EQ(settings.sim.depthSensors.size(), 4U);
@@ -56,7 +56,7 @@ TEST(SimConfig, ShippedFileLoads) {
 TEST(SimConfig, BadValuesNameTheKey) {
   EXPECT_NE(errorFor("preset: hard", "preset: mud").find("ground.preset"), std::string::npos);
   EXPECT_NE(errorFor("kp: 1.0e6", "kp: -1.0e6").find("ground.kp"), std::string::npos);
-  EXPECT_NE(errorFor("substeps: 2", "substeps: 0").find("substeps"), std::string::npos);
+  EXPECT_NE(errorFor("substeps: 3", "substeps: 0").find("substeps"), std::string::npos);
   EXPECT_NE(errorFor("friction: 0.7", "friction: 0.7\nfricton: 0.5").find("fricton"),
             std::string::npos);
   EXPECT_NE(errorFor("  front:\n    pattern: camera", "  front:\n    pattern: sonar")

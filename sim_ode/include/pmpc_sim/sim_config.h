@@ -24,10 +24,10 @@ struct SensorNoise {
 /// Everything the simulator is configured with (config/sim.yaml, see sim_config_loader.h).
 struct SimConfig {
   double controlPeriod = 0.0025;  ///< one step() [s]: the 400 Hz controller tick
-  /// Physics steps per control period; physics dt = controlPeriod / substeps. 2 (1.25 ms) keeps
-  /// the sink depth within 1 % of (m g / 4) / kp on every preset (test_sim_world) at ~20x real
-  /// time.
-  int substeps = 2;
+  /// Physics steps per control period; physics dt = controlPeriod / substeps. 3 (0.833 ms,
+  /// 1.2 kHz: DESIGN.md asks for >= 1 kHz) keeps the sink depth within 1 % of (m g / 4) / kp on
+  /// every preset (test_sim_world).
+  int substeps = 3;
   SoftContact ground{1e6, 100.0};  ///< Table 2.1 "hard"
   double friction = 0.7;           ///< Coulomb coefficient, feet and every other contact
   double jointDamping = 0.0;       ///< viscous joint damping [N m s/rad]
