@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""`make scenarios`: runs `pmpc scenario NAME --seed S` for every scenario and seed and prints a
+table of the figures (the JSON object on the last stdout line of each run). Exit status 0 when
+every run passed, 1 otherwise. The JSON lines are also written to --jsonl."""
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+
+SCENARIOS = ["flat", "soft_ground", "stepping_stones", "stairs", "gaps", "box",
+             "obstacle_course", "push", "mass_error", "png", "stand"]
+# Scenarios without anything random in their terrain run once (seed 0) unless --all-seeds.
+SEEDED = {"stepping_stones", "obstacle_course"}
+
+
+def run(pmpc, name, seed, extra, timeout):
+    command = [pmpc, "scenario", name, "--seed", str(seed)] + extra
+    if name == "png":
+        command += ["--terrain-png", "test/perception/data/terrain.png"]
+    start = time.time()
+    try:
+        proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                              timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {"scenario": name, "seed": seed, "error": "timeout"}, -1, time.time() - start
+    lines = [line for line in proc.stdout.splitlines() if line.strip()]
+    try:
+        result = json.loads(lines[-1]) if lines else {}
+    except json.JSONDecodeError:
+        result = {}
+    if not result:
+        message = proc.stderr.strip().splitlines()
+        result = {"scenario": name, "seed": seed,
+                  "error": message[-1] if message else "no output"}
+    return result, proc.returncode, time.time() - start
+
+
+def fmt(value, spec):
+    if value is None:
+        return "-"
+    try:
+        return format(value, spec)
+    except (TypeError, ValueError):
+        return str(value)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--pmpc", default="install/perceptive_mpc/lib/perceptive_mpc/pmpc")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--scenarios", nargs="+", default=SCENARIOS)
+    parser.add_argument("--all-seeds", action="store_true",
+                        help="run every scenario for every seed (not only the seeded terrains)")
+    parser.add_argument("--timeout", type=float, default=1800.0, help="per run [s]")
+    parser.add_argument("--jsonl", default="scenarios.jsonl")
+    parser.add_argument("extra", nargs="*", help="extra flags for every run (after --)")
+    args = parser.parse_args()
+
+    header = (f"{'scenario':<16} {'seed':>4} {'exit':>4} {'pass':>5} {'fell':>5} "
+              f"{'dist/goal m':>12} {'steps':>5} {'miss':>4} {'knee cm':>7} "
+              f"{'mpc med/p99 ms':>15} {'rtf':>6} {'wall s':>6}  notes")
+    print(header)
+    print("-" * len(header))
+    failures = 0
+    with open(args.jsonl, "w") as out:
+        for name in args.scenarios:
+            seeds = args.seeds if (args.all_seeds or name in SEEDED) else args.seeds[:1]
+            for seed in seeds:
+                result, code, wall = run(args.pmpc, name, seed, args.extra, args.timeout)
+                out.write(json.dumps(result) + "\n")
+                out.flush()
+                ok = code == 0
+                failures += 0 if ok else 1
+                mpc = result.get("timing", {}).get("mpc_update", {})
+                notes = result.get("error", "") or ",".join(result.get("fail_reasons", []))
+                knee = result.get("max_knee_penetration_m")
+                print(f"{name:<16} {seed:>4} {code:>4} {str(result.get('pass', '-')):>5} "
+                      f"{str(result.get('fell', '-')):>5} "
+                      f"{fmt(result.get('distance_m'), '.2f'):>5}/"
+                      f"{fmt(result.get('goal_distance_m'), '.2f'):<6} "
+                      f"{fmt(result.get('steps'), 'd'):>5} {fmt(result.get('missteps'), 'd'):>4} "
+                      f"{fmt(None if knee is None else 100 * knee, '.1f'):>7} "
+                      f"{fmt(mpc.get('median_ms'), '.1f'):>7}/{fmt(mpc.get('p99_ms'), '.1f'):<7} "
+                      f"{fmt(result.get('realtime_factor'), '.2f'):>6} {wall:>6.0f}  {notes}",
+                      flush=True)
+    print(f"{failures} of the runs failed" if failures else "all runs passed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
