@@ -41,6 +41,12 @@ bench: build
 	  if $(PMPC) help bench $$b > /dev/null 2>&1; then $(PMPC) bench $$b; fi; \
 	done
 
+# Every closed-loop scenario (`pmpc scenario NAME`, issue 9) for a few seeds, as one table.
+SCENARIO_SEEDS ?= 0 1 2
+.PHONY: scenarios
+scenarios: build
+	@scripts/scenario_table.py --pmpc $(PMPC) --seeds $(SCENARIO_SEEDS)
+
 format:
 	find include src ocs2_core perception wbc sim_ode test -name '*.h' -o -name '*.cpp' 2>/dev/null \
 	  | xargs -r clang-format -i
