@@ -44,6 +44,12 @@
   <!-- experiments (pmpc reproduce segway plots through scripts/plot_segway.py) -->
   <exec_depend>python3-matplotlib</exec_depend>
 
+  <!-- README screenshot of rviz on a virtual display (scripts/rviz_screenshot.sh) -->
+  <doc_depend>xvfb</doc_depend>
+  <doc_depend>xauth</doc_depend>
+  <doc_depend>x11-utils</doc_depend>
+  <doc_depend>scrot</doc_depend>
+
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>std_srvs</test_depend>

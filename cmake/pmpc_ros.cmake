@@ -34,6 +34,34 @@ pmpc_ros_add_node(perception_node SOURCES src/nodes/perception_node.cpp
 target_include_directories(perception_node SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(perception_node PRIVATE ${PCL_DEFINITIONS})
 
+# The MPC side (planner_node, controller_node): plan messages and rviz markers, the measured
+# robot state from messages.
+if(TARGET pmpc_locomotion)
+  pmpc_add_library(pmpc_ros_locomotion
+    SOURCES src/ros/plan_messages.cpp src/ros/robot_state_messages.cpp src/ros/run_summary.cpp
+    PUBLIC_LIBS pmpc_ros_adapters pmpc_locomotion)
+  add_dependencies(pmpc_ros_locomotion ${PROJECT_NAME}_generate_messages_cpp)
+  pmpc_ros_add_node(planner_node SOURCES src/nodes/planner_node.cpp
+                    LIBS pmpc_ros_locomotion pmpc_config)
+  pmpc_add_gtest(test_ros_locomotion_adapters SOURCES test/ros/test_ros_locomotion_adapters.cpp
+                 LIBS pmpc_ros_locomotion pmpc_model pmpc_config)
+endif()
+
+# controller_node: the pmpc_control runtime (LocomotionController), once pmpc_control has it.
+set(PMPC_ROS_HAVE_CONTROLLER OFF)
+if(TARGET pmpc_control AND TARGET pmpc_ros_locomotion)
+  get_target_property(PMPC_CONTROL_SOURCES pmpc_control SOURCES)
+  if("${PMPC_CONTROL_SOURCES}" MATCHES "locomotion_controller.cpp")
+    set(PMPC_ROS_HAVE_CONTROLLER ON)
+  endif()
+endif()
+if(PMPC_ROS_HAVE_CONTROLLER)
+  pmpc_ros_add_node(controller_node SOURCES src/nodes/controller_node.cpp
+                    LIBS pmpc_ros_locomotion pmpc_control pmpc_config nlohmann_json::nlohmann_json)
+else()
+  message(STATUS "pmpc_ros: controller_node skipped (pmpc_control without LocomotionController)")
+endif()
+
 # ------------------------------------------------------------------------------------ tests
 # Adapters without a ROS master (plain gtest).
 pmpc_add_gtest(test_ros_adapters SOURCES test/ros/test_ros_adapters.cpp

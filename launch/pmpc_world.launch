@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
-<!-- Shared body of the scenario launches (flat, stepping_stones): the ODE world (sim_node), the
-     perception pipeline (perception_node), robot_state_publisher with the ANYmal C URDF, and
-     optionally rviz and rosbag record. Every parameter file is one of config/*.yaml, the files
+<!-- Shared body of the scenario launches (flat, stepping_stones, stairs): the ODE world
+     (sim_node), the perception pipeline (perception_node), the controller (controller_node),
+     robot_state_publisher with the ANYmal C URDF, and optionally rviz and rosbag record. Every parameter file is one of config/*.yaml, the files
      the `pmpc` CLI reads. Simulated time throughout (/use_sim_time). -->
 <launch>
   <arg name="terrain" default="flat" doc="flat | stepping_stones | stairs | gaps | box | obstacle_course"/>
@@ -10,12 +10,19 @@
   <arg name="stand_fallback" default="true" doc="joint-PD stand while no controller publishes joint_torques"/>
   <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second (0: as fast as possible)"/>
   <arg name="duration" default="0" doc="stop the simulation after this many simulated seconds (0: never)"/>
+  <arg name="gait" default="trot" doc="gait of the controller: stance | trot | pace | dynamic_walk | static_walk | flying_trot | gallop"/>
+  <arg name="speed" default="0.5" doc="forward speed command [m/s] until a /cmd_vel arrives"/>
+  <arg name="controller" default="false" doc="start controller_node (false: the robot stands on sim_node's fallback)"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/perceptive_mpc.rviz"/>
   <arg name="record" default="false" doc="rosbag record the run into $(arg bag)"/>
   <arg name="bag" default="$(env HOME)/.ros/perceptive_mpc_$(arg terrain).bag" doc="bag written when record:=true"/>
   <arg name="sim_config" default="$(find perceptive_mpc)/config/sim.yaml"/>
   <arg name="robot_config" default="$(find perceptive_mpc)/config/robot.yaml"/>
   <arg name="perception_config" default="$(find perceptive_mpc)/config/perception.yaml"/>
+  <arg name="locomotion_config" default="$(find perceptive_mpc)/config/locomotion.yaml"/>
+  <arg name="control_config" default="$(find perceptive_mpc)/config/control.yaml"/>
+  <arg name="wbc_config" default="$(find perceptive_mpc)/config/wbc.yaml"/>
+  <arg name="summary_file" default="" doc="JSON run summary written by controller_node on shutdown (empty: none)"/>
   <!-- The copy of the ANYmal C URDF with file:// mesh URIs that scripts/setup.sh writes. -->
   <arg name="urdf" default="$(eval optenv('PMPC_CACHE_DIR', env('HOME') + '/.cache/perceptive_mpc') + '/example-robot-data-6.0.0/robots/anymal_c_simple_description/urdf/anymal_file_uris.urdf')"/>
   <!-- The recorder must see the first cloud and tf: sim_node waits for that many subscribers. -->
@@ -40,6 +47,20 @@
     <param name="perception_config" value="$(arg perception_config)"/>
   </node>
 
+  <!-- MPC thread + 400 Hz execution (pmpc_control): torques on joint_torques, plan and markers
+       on mpc/plan, mpc/markers; in lockstep the sim waits for each of its torque commands. -->
+  <node if="$(arg controller)" pkg="perceptive_mpc" type="controller_node" name="controller"
+        output="screen">
+    <param name="mode" value="$(arg mode)"/>
+    <param name="gait" value="$(arg gait)"/>
+    <param name="speed" value="$(arg speed)"/>
+    <param name="robot_config" value="$(arg robot_config)"/>
+    <param name="locomotion_config" value="$(arg locomotion_config)"/>
+    <param name="control_config" value="$(arg control_config)"/>
+    <param name="wbc_config" value="$(arg wbc_config)"/>
+    <param name="summary_file" value="$(arg summary_file)"/>
+  </node>
+
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
@@ -47,5 +68,5 @@
 
   <!-- Inputs, states, commands and outputs: enough to replay perception (replay.launch). -->
   <node if="$(arg record)" pkg="rosbag" type="record" name="record" output="screen"
-        args="--lz4 -O $(arg bag) /depth/points /tf /tf_static /joint_states /odom /imu /contacts /joint_torques /terrain"/>
+        args="--lz4 -O $(arg bag) /depth/points /tf /tf_static /joint_states /odom /imu /contacts /joint_torques /terrain /mpc/plan /cmd_vel /gait"/>
 </launch>

@@ -45,6 +45,9 @@ PACKAGES=(
   python3-visualization-msgs python3-tf2-msgs
   # experiments: PNG plots from CSV (scripts/plot_segway.py, run with /usr/bin/python3)
   python3-matplotlib
+  # README screenshot of rviz on a virtual display (scripts/rviz_screenshot.sh): Xvfb, its
+  # xauth cookie, the window query (xwininfo) and the screen grab (scrot)
+  xvfb xauth x11-utils scrot
 )
 
 missing=()

@@ -161,7 +161,10 @@ perceptive_mpc::SegmentedTerrain toTerrainMessage(const perception::TerrainModel
   return msg;
 }
 
-perception::TerrainModelPtr fromTerrainMessage(const perceptive_mpc::SegmentedTerrain& msg) {
+namespace {
+
+std::shared_ptr<perception::TerrainModel> terrainFromMessage(
+    const perceptive_mpc::SegmentedTerrain& msg) {
   auto model = std::make_shared<perception::TerrainModel>();
   model->grid.resolution = msg.resolution;
   model->grid.rows = static_cast<int>(msg.rows);
@@ -189,6 +192,26 @@ perception::TerrainModelPtr fromTerrainMessage(const perceptive_mpc::SegmentedTe
     model->regions.push_back(std::move(region));
   }
   return model;
+}
+
+}  // namespace
+
+perception::TerrainModelPtr fromTerrainMessage(const perceptive_mpc::SegmentedTerrain& msg) {
+  return terrainFromMessage(msg);
+}
+
+perception::TerrainModelPtr fromTerrainMessage(const perceptive_mpc::SegmentedTerrain& msg,
+                                               const perception::AlignedBox& sdfBox) {
+  const std::shared_ptr<perception::TerrainModel> model = terrainFromMessage(msg);
+  model->sdf.build(model->grid, model->sdfElevation, sdfBox.min, sdfBox.max);
+  return model;
+}
+
+perception::AlignedBox sdfBoxAround(const Eigen::Vector3d& base, double halfExtent) {
+  perception::AlignedBox box;
+  box.min = base - Eigen::Vector3d(halfExtent, halfExtent, 1.0);
+  box.max = base + Eigen::Vector3d(halfExtent, halfExtent, 0.3);
+  return box;
 }
 
 sensor_msgs::PointCloud2 elevationCloud(const perception::TerrainModel& model,

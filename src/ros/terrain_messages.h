@@ -23,6 +23,16 @@ perceptive_mpc::SegmentedTerrain toTerrainMessage(const perception::TerrainModel
 /// do not match rows x cols, the grid is invalid, or a polygon has mismatched x / y arrays.
 perception::TerrainModelPtr fromTerrainMessage(const perceptive_mpc::SegmentedTerrain& msg);
 
+/// The same snapshot with its SDF (6.3.3) built from the sdf_elevation layer over `sdfBox` (the
+/// consumer's box, e.g. around the robot). Throws std::invalid_argument as above, or if the box
+/// does not overlap the map or holds no data.
+perception::TerrainModelPtr fromTerrainMessage(const perceptive_mpc::SegmentedTerrain& msg,
+                                               const perception::AlignedBox& sdfBox);
+
+/// The SDF box a consumer at `base` asks for: +-`halfExtent` horizontally, from 1 m below to
+/// 0.3 m above the base (the legs and knees over one planning horizon).
+perception::AlignedBox sdfBoxAround(const Eigen::Vector3d& base, double halfExtent);
+
 /// Cells with data as points (x, y, elevation) with a float field "steppability" (0 / 1) for
 /// rviz's intensity colouring.
 sensor_msgs::PointCloud2 elevationCloud(const perception::TerrainModel& model,

@@ -179,6 +179,31 @@ TEST(RosAdapters, TerrainMessageRoundTripKeepsEveryLayerAndRegion) {
   EXPECT_TRUE(sawBlockTop);
 }
 
+TEST(RosAdapters, TerrainMessageWithSdfBoxMeasuresDistanceToTheTerrain) {
+  const perception::PerceptionParams params =
+      perception::loadPerceptionParams(config::configPath("perception.yaml"));
+  const perception::TerrainModelPtr model = perception::buildTerrainModel(blockTerrain(), params);
+  const perceptive_mpc::SegmentedTerrain msg = toTerrainMessage(*model, "odom", ros::Time(3.0), 1);
+  perception::AlignedBox box;
+  box.min = Eigen::Vector3d(-1.2, -1.2, -0.3);
+  box.max = Eigen::Vector3d(1.0, 1.0, 0.8);
+  const perception::TerrainModelPtr withSdf = fromTerrainMessage(msg, box);
+  EXPECT_TRUE(fromTerrainMessage(msg)->sdf.empty());
+  ASSERT_FALSE(withSdf->sdf.empty());
+  // Straight above flat ground (far from the block's raised, dilated rim): the height above it.
+  EXPECT_NEAR(withSdf->sdf.value(Eigen::Vector3d(-1.0, -1.0, 0.5)), 0.5, 0.03);
+  // Above the block top (0.2 m), in its middle.
+  EXPECT_NEAR(withSdf->sdf.value(Eigen::Vector3d(0.0, 0.0, 0.5)), 0.3, 0.03);
+  // Same field as building it from the layer directly.
+  perception::SignedDistanceField direct;
+  direct.build(model->grid, model->sdfElevation, box.min, box.max);
+  const Eigen::Vector3d p(0.37, -0.61, 0.13);
+  EXPECT_EQ(withSdf->sdf.value(p), direct.value(p));
+  box.min = Eigen::Vector3d(10.0, 10.0, 0.0);
+  box.max = Eigen::Vector3d(11.0, 11.0, 1.0);
+  EXPECT_THROW(fromTerrainMessage(msg, box), std::invalid_argument) << "box off the map";
+}
+
 TEST(RosAdapters, VisualisationMatchesTheModel) {
   const perception::PerceptionParams params =
       perception::loadPerceptionParams(config::configPath("perception.yaml"));
