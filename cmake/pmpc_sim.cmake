@@ -48,8 +48,8 @@ if(TARGET pmpc_model)
             test/sim_ode/test_sim_disturbances.cpp
     LIBS ${PMPC_SIM_TEST_LIBS} pmpc_model pmpc_config)
 
-  list(APPEND PMPC_CLI_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_scenario_stand.cpp
-                               ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_sim.cpp)
+  # `pmpc scenario stand` lives in cmd_scenario.cpp (pmpc_scenario fragment).
+  list(APPEND PMPC_CLI_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_sim.cpp)
   list(APPEND PMPC_CLI_LIBRARIES pmpc_sim pmpc_model)
 endif()
 

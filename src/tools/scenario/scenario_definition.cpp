@@ -1,0 +1,214 @@
+#include "scenario/scenario_definition.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "perceptive_mpc/locomotion/gait.h"
+#include "pmpc_sim/terrain_generators.h"
+
+namespace pmpc::scenario {
+
+namespace {
+
+struct Entry {
+  const char* name;
+  const char* summary;
+};
+
+// Order of `pmpc help`, `make scenarios` and scenarioNames().
+const Entry kScenarios[] = {
+    {"flat", "trot 0.5 m/s for 10 m on flat hard ground"},
+    {"soft_ground", "trot 0.5 m/s for 5 m on the soft ground preset (Table 2.1)"},
+    {"stepping_stones", "thesis 5.5 stones (seeded displacements), trot 0.25 m/s, stop at the end"},
+    {"stairs", "18.5 cm rise, 24 cm run, up and down (any --gait)"},
+    {"gaps", "gaps of 10, 20 and 30 cm between platforms over a void"},
+    {"box", "35 cm box: step up, cross, step down"},
+    {"obstacle_course", "stairs, gaps, stepping stones and a box chained; flying trot 0.8 m/s"},
+    {"push", "trot 0.5 m/s on flat ground with lateral pushes (--push-N, --push-at)"},
+    {"mass_error", "trot 0.5 m/s with the MPC's model 10 % lighter than the simulated robot"},
+    {"png", "any heightmap PNG (--terrain-png, grid_map convention), start pose + command"},
+    {"stand", "stand with the joint-PD stand controller (sink and forces)"},
+};
+
+void require(bool condition, const std::string& message) {
+  if (!condition) {
+    throw std::invalid_argument(message);
+  }
+}
+
+double orDefault(double value, double fallback) {
+  return std::isnan(value) ? fallback : value;
+}
+
+/// Distance from the start to the scene's goal along +x.
+double courseLength(const sim::TerrainScene& scene) {
+  return scene.goal.x() - scene.start.x();
+}
+
+}  // namespace
+
+const std::vector<std::string>& scenarioNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> list;
+    for (const Entry& entry : kScenarios) {
+      list.emplace_back(entry.name);
+    }
+    return list;
+  }();
+  return names;
+}
+
+std::string scenarioSummary(const std::string& name) {
+  for (const Entry& entry : kScenarios) {
+    if (name == entry.name) {
+      return entry.summary;
+    }
+  }
+  return "";
+}
+
+ScenarioCommand ScenarioSpec::commandAt(double t, double goalReachedAt) const {
+  ScenarioCommand command;
+  if (!walking || t < settleTime) {
+    return command;  // stance, zero twist
+  }
+  command.gait = gait;
+  if (t < goalReachedAt) {
+    command.forwardSpeed = speed;
+  } else if (t >= goalReachedAt + 0.5 * stopTime) {
+    command.gait = "stance";  // stopped: back to standing on all four feet
+  }
+  return command;
+}
+
+Eigen::Vector3d ScenarioSpec::pushForceAt(double t) const {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  for (const Push& push : pushes) {
+    if (t >= push.start && t < push.start + push.duration) {
+      force += push.force;
+    }
+  }
+  return force;
+}
+
+ScenarioSpec makeScenario(const ScenarioOptions& options) {
+  const std::string& name = options.name;
+  if (scenarioSummary(name).empty()) {
+    std::string known;
+    for (const auto& n : scenarioNames()) {
+      known += (known.empty() ? "" : ", ") + n;
+    }
+    throw std::invalid_argument("unknown scenario '" + name + "' (known: " + known + ")");
+  }
+  ScenarioSpec spec;
+  spec.name = name;
+  spec.seed = options.seed;
+  double defaultSpeed = 0.5;
+  std::string defaultGait = "trot";
+  std::string defaultGround = "hard";
+  double defaultGoal = 0.0;
+  double massError = 0.0;
+
+  if (name == "flat" || name == "push" || name == "mass_error" || name == "stand") {
+    spec.scene = sim::makeFlat();
+    defaultGoal = name == "flat" ? 10.0 : 5.0;
+  } else if (name == "soft_ground") {
+    spec.scene = sim::makeFlat();
+    defaultGround = "soft";
+    defaultGoal = 5.0;
+  } else if (name == "stepping_stones") {
+    spec.scene = sim::makeTerrain("stepping_stones", options.seed);
+    spec.groundPlaneSteppable = false;
+    defaultSpeed = 0.25;
+    defaultGoal = courseLength(spec.scene);
+  } else if (name == "stairs" || name == "gaps" || name == "obstacle_course") {
+    spec.scene = sim::makeTerrain(name, options.seed);
+    spec.groundPlaneSteppable = name == "stairs";
+    defaultGoal = courseLength(spec.scene);
+    if (name == "obstacle_course") {
+      // Trot with a flight phase at 0.8 m/s; pace at 0.4 m/s.
+      const bool pace = options.gait == "pace";
+      defaultGait = pace ? "pace" : "flying_trot";
+      defaultSpeed = pace ? 0.4 : 0.8;
+    }
+  } else if (name == "box") {
+    sim::BoxParams box;  // 35 cm high, 1 m long, 1 m from the start
+    spec.scene = sim::makeBox(box);
+    // Up, across and down again: the goal lies 1 m past the box's far edge.
+    defaultGoal = box.distance + box.length + 1.0 - spec.scene.start.x();
+  } else if (name == "png") {
+    require(!options.terrainPng.empty(), "scenario png needs --terrain-png FILE");
+    require(options.resolution > 0.0, "--resolution must be > 0 [m/px]");
+    require(options.heightScale > 0.0, "--height-scale must be > 0 [m]");
+    sim::HeightmapParams heightmap;
+    heightmap.pngPath = options.terrainPng;
+    heightmap.resolution = options.resolution;
+    heightmap.heightScale = options.heightScale;
+    spec.scene = sim::makeHeightmap(heightmap);
+    defaultGoal = 2.0;
+  }
+
+  if (name == "mass_error") {
+    massError = 0.1;
+  }
+  spec.walking = name != "stand";
+  spec.gait = options.gait.empty() ? defaultGait : options.gait;
+  spec.speed = orDefault(options.speed, spec.walking ? defaultSpeed : 0.0);
+  spec.ground = options.ground.empty() ? defaultGround : options.ground;
+  spec.goalDistance = orDefault(options.goalDistance, defaultGoal);
+  spec.massError = orDefault(options.massError, massError);
+  spec.startXY = spec.scene.start;
+  if (!spec.walking) {
+    spec.goalDistance = 0.0;
+  }
+  if (!options.start.empty()) {
+    require(name == "png", "--start is only for the png scenario");
+    require(options.start.size() == 3, "--start needs x,y,yaw [m, m, rad]");
+    spec.startXY = Eigen::Vector2d(options.start[0], options.start[1]);
+    spec.startYaw = options.start[2];
+  }
+
+  locomotion::makeGait(spec.gait);  // unknown gait: invalid_argument listing the known ones
+  require(spec.ground == "hard" || spec.ground == "medium" || spec.ground == "soft",
+          "--ground must be hard, medium or soft, got '" + spec.ground + "'");
+  require(std::isfinite(spec.speed) && std::abs(spec.speed) <= 2.0,
+          "--speed must be within [-2, 2] m/s");
+  require(!spec.walking || std::abs(spec.speed) > 0.0 || spec.goalDistance == 0.0,
+          "--speed 0 never reaches a distance goal");
+  require(std::isfinite(spec.goalDistance) && spec.goalDistance >= 0.0,
+          "--distance must be >= 0 m");
+  require(spec.massError >= 0.0 && spec.massError <= 0.5, "--mass-error must be in [0, 0.5]");
+
+  const double walkTime = spec.goalDistance > 0.0 ? spec.goalDistance / std::abs(spec.speed) : 8.0;
+  spec.duration =
+      options.duration > 0.0
+          ? options.duration
+          : (spec.walking ? spec.settleTime + 1.5 * walkTime + 2.0 + spec.stopTime : 5.0);
+  require(std::isfinite(spec.duration) && spec.duration <= 3600.0,
+          "--duration must be in (0, 3600] s");
+
+  if (name == "push" || !options.pushTimes.empty() || !std::isnan(options.pushForce)) {
+    const double force = orDefault(options.pushForce, 150.0);
+    require(std::isfinite(force) && std::abs(force) <= 5000.0, "--push-N must be within 5000 N");
+    require(options.pushDuration > 0.0 && options.pushDuration <= 5.0,
+            "--push-duration must be in (0, 5] s");
+    std::vector<double> times = options.pushTimes;
+    if (times.empty()) {
+      times = {2.5, 4.5, 6.5};
+    }
+    double sign = 1.0;  // alternately to the left and to the right of the start heading
+    for (const double t : times) {
+      require(std::isfinite(t) && t >= 0.0, "--push-at times must be >= 0 s");
+      Push push;
+      push.start = t;
+      push.duration = options.pushDuration;
+      push.force =
+          sign * force * Eigen::Vector3d(-std::sin(spec.startYaw), std::cos(spec.startYaw), 0.0);
+      spec.pushes.push_back(push);
+      sign = -sign;
+    }
+  }
+  return spec;
+}
+
+}  // namespace pmpc::scenario

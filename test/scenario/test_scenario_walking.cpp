@@ -1,0 +1,67 @@
+// Closed-loop walking integration tests of issue 9 (CI set: flat, stepping_stones with two seeds,
+// box): the MPC + WBC controller of pmpc_control through the full lockstep loop, perception from
+// the simulated depth sensors, judged by the scenario's own pass criteria (no fall, no misstep,
+// distance reached). Built from the start; skipped until locomotion_scenario_controller.cpp
+// exists (PMPC_SCENARIO_HAS_LOCOMOTION_CONTROLLER, set by cmake/pmpc_scenario.cmake).
+#include <gtest/gtest.h>
+
+#include "scenario/controller_factory.h"
+#include "scenario/scenario_loop.h"
+
+namespace {
+
+using namespace pmpc::scenario;
+
+/// Runs a scenario with the MPC + WBC controller; the figures go to the test log either way.
+ScenarioResult walk(const std::string& name, std::uint64_t seed, double distance) {
+  ScenarioOptions options;
+  options.name = name;
+  options.seed = seed;
+  if (distance > 0.0) {
+    options.goalDistance = distance;  // CI budget: shorter than the full `pmpc scenario` course
+  }
+  LoopSettings settings;
+  settings.progress = false;
+  LocomotionControllerOptions controller;
+  controller.threads = 1;
+  const ScenarioResult result =
+      runScenario(makeScenario(options), controllerFactory("mpc", controller), settings);
+  std::cout << name << " seed " << seed << ": " << result.json.dump() << std::endl;
+  return result;
+}
+
+#define PMPC_REQUIRE_LOCOMOTION_CONTROLLER()                                                      \
+  if (!locomotionControllerAvailable()) {                                                         \
+    GTEST_SKIP() << "the MPC + WBC scenario controller is not built yet "                         \
+                    "(src/tools/scenario/locomotion_scenario_controller.cpp missing, LOOP-CTRL)"; \
+  }
+
+void expectPass(const ScenarioResult& result) {
+  EXPECT_FALSE(result.json["fell"].get<bool>());
+  EXPECT_EQ(result.json["missteps"].get<int>(), 0) << result.json["misstep_details"].dump();
+  EXPECT_TRUE(result.json["distance_reached"].get<bool>());
+  EXPECT_GT(result.json["steps"].get<int>(), 0);
+  EXPECT_TRUE(result.pass);
+}
+
+TEST(ScenarioWalking, FlatTrot) {
+  PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
+  expectPass(walk("flat", 0, 3.0));
+}
+
+TEST(ScenarioWalking, SteppingStonesSeed1) {
+  PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
+  expectPass(walk("stepping_stones", 1, 0.0));
+}
+
+TEST(ScenarioWalking, SteppingStonesSeed2) {
+  PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
+  expectPass(walk("stepping_stones", 2, 0.0));
+}
+
+TEST(ScenarioWalking, BoxUpAndDown) {
+  PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
+  expectPass(walk("box", 0, 0.0));
+}
+
+}  // namespace
