@@ -46,11 +46,24 @@ struct PlannedStance {
   perception::Polygon2d polygon;
 };
 
+/// Order statistics of a timing series a controller summarized itself [ms].
+struct TimingFigures {
+  double medianMs = 0.0;
+  double p99Ms = 0.0;
+  double maxMs = 0.0;
+  double meanMs = 0.0;
+  long samples = 0;
+};
+
 /// Timings and counters the loop puts into the scenario JSON. Timings are wall times [ms] of
 /// every call so far, per named part, in the order they should be reported.
 struct ControllerReport {
   /// MPC parts, e.g. {"lq", [...]}, {"qp", [...]}, {"linesearch", [...]}, {"total", [...]}.
   std::vector<std::pair<std::string, std::vector<double>>> mpcTimingsMs;
+  /// The same as statistics, for controllers that keep summaries instead of samples (e.g.
+  /// pmpc::control::TimingSummary): reported per named part like mpcTimingsMs, which wins on a
+  /// name clash. Also for the 400 Hz parts: {"wbc", ...}, {"tick", ...}.
+  std::vector<std::pair<std::string, TimingFigures>> timingSummaries;
   /// The 400 Hz part (policy + WBC) if the controller measures it itself; the loop always also
   /// measures the wall time of torques() around the call.
   std::vector<double> wbcTimingsMs;

@@ -333,6 +333,13 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
          {"polygon_distance_m", m.polygonDistance}});
   }
   nlohmann::json mpcParts = nlohmann::json::object();
+  for (const auto& [part, figures] : report.timingSummaries) {
+    mpcParts[part] = {{"median_ms", figures.medianMs},
+                      {"p99_ms", figures.p99Ms},
+                      {"max_ms", figures.maxMs},
+                      {"mean_ms", figures.meanMs},
+                      {"samples", figures.samples}};
+  }
   for (const auto& [part, samples] : report.mpcTimingsMs) {
     mpcParts[part] = timingStats(samples);
   }
@@ -385,7 +392,7 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
   j["deadline_misses"] = loopDeadlineMisses + report.deadlineMisses;
   j["realtime_factor"] = totalWallS > 0.0 ? simulated / totalWallS : 0.0;
   nlohmann::json timing;
-  timing["mpc"] = mpcParts;
+  timing["parts"] = mpcParts;  // as the controller reports them (MPC parts, WBC, tick)
   timing["mpc_update"] = timingStats(mpcMs);
   timing["controller_tick"] = timingStats(controllerMs);
   if (!report.wbcTimingsMs.empty()) {
