@@ -63,6 +63,7 @@ double yawOf(const Eigen::Matrix3d& rotation) {
 }
 
 void writeLogHeader(std::ostream& log) {
+  log.precision(9);  // mm over km-long runs, us over hours
   log << "time_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,vx_mps,vy_mps,vz_mps,cmd_vx_mps,cmd_gait,"
          "distance_m";
   for (const char* leg : kLegs) {
