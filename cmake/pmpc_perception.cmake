@@ -3,6 +3,7 @@
 # (only .cpp files and the dedicated point-cloud header include them).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PCL 1.10 REQUIRED COMPONENTS common sample_consensus)
+find_package(Threads REQUIRED)  # the SDF's build workers
 
 set(PMPC_PERCEPTION_SOURCES
   perception/src/elevation_map.cpp
@@ -16,6 +17,7 @@ set(PMPC_PERCEPTION_SOURCES
   perception/src/plane_segmentation.cpp
   perception/src/convex_region.cpp
   perception/src/signed_distance_field.cpp
+  perception/src/fork_join_workers.cpp
   perception/src/elevation_fusion.cpp
   perception/src/point_cloud_input.cpp
   perception/src/torso_layer.cpp
@@ -26,7 +28,7 @@ pmpc_add_library(pmpc_perception
   SOURCES ${PMPC_PERCEPTION_SOURCES}
   INCLUDE_DIRS $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/perception/include>
   PUBLIC_LIBS Eigen3::Eigen pmpc_config
-  PRIVATE_LIBS ${OpenCV_LIBS} ${PCL_LIBRARIES})
+  PRIVATE_LIBS ${OpenCV_LIBS} ${PCL_LIBRARIES} Threads::Threads)
 target_include_directories(pmpc_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 target_compile_definitions(pmpc_perception PRIVATE ${PCL_DEFINITIONS})
 # sqrt of the (never negative) squared distances without the errno branch: lets the SDF loops

@@ -1,9 +1,12 @@
 #include "pmpc_perception/signed_distance_field.h"
 
+#include "pmpc_perception/fork_join_workers.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace pmpc::perception {
 
@@ -17,51 +20,83 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// p + 1/2; evaluating the lower envelope of ALL parabolas at p -/+ 1/2 only over-estimates the
 /// wrong-side terms, so out[p] = min(f[p], E(p - 1/2), E(p + 1/2)) is exact. E is evaluated once
 /// at the n + 1 half-integer points. `halfInverse[d]` = 1 / (2 d) replaces the division.
-void distanceTransform1d(const double* f, int n, double* out, DistanceTransformScratch& s) {
+/// f must be finite (the SDF's costs are) and n >= 1. Runs in place (out = f): the envelope
+/// keeps its own copy of the costs it uses.
+void distanceTransform1d(const double* f, int n, double* out, const double* halfInverse,
+                         SdfLayerScratch& s) {
   int* v = s.index.data();
   double* z = s.bound.data();
   double* g = s.offset.data();
-  double* e = s.envelope.data();
-  const double* halfInverse = s.halfInverse.data();
-  int k = -1;
-  for (int q = 0; q < n; ++q) {
-    if (!(f[q] < kInfinity)) {
-      continue;
-    }
-    const double gq = f[q] + static_cast<double>(q) * q;
-    double bound = -kInfinity;
-    while (k >= 0) {
-      bound = (gq - g[k]) * halfInverse[q - v[k]];
-      if (bound > z[k]) {
-        break;
-      }
+  double* fv = s.centreCost.data();
+  // Lower envelope of the parabolas f[q] + (x - q)^2 (Felzenszwalb & Huttenlocher).
+  v[0] = 0;
+  g[0] = f[0];
+  fv[0] = f[0];
+  z[0] = -kInfinity;
+  int k = 0;
+  double qq = 0.0;
+  for (int q = 1; q < n; ++q) {
+    qq += 2.0 * q - 1.0;  // q^2, exact in double
+    const double gq = f[q] + qq;
+    double bound = (gq - g[k]) * halfInverse[q - v[k]];
+    while (bound <= z[k]) {
       --k;
+      bound = (gq - g[k]) * halfInverse[q - v[k]];
     }
     ++k;
     v[k] = q;
     g[k] = gq;
-    z[k] = k == 0 ? -kInfinity : bound;
-  }
-  if (k < 0) {
-    std::fill(out, out + n, kInfinity);
-    return;
+    fv[k] = f[q];
+    z[k] = bound;
   }
   z[k + 1] = kInfinity;
+  // Envelope at the half-integer points m - 1/2, fused with the three-way minimum.
   int j = 0;
-  for (int m = 0; m <= n; ++m) {
+  while (z[j + 1] < -0.5) {
+    ++j;
+  }
+  const double d0 = -0.5 - v[j];
+  double previous = fv[j] + d0 * d0;  // E(-1/2)
+  for (int m = 1; m <= n; ++m) {
     const double x = m - 0.5;
     while (z[j + 1] < x) {
       ++j;
     }
     const double d = x - v[j];
-    e[m] = f[v[j]] + d * d;
-  }
-  for (int p = 0; p < n; ++p) {
-    out[p] = std::min({f[p], e[p], e[p + 1]});
+    const double current = fv[j] + d * d;
+    out[m - 1] = std::min({f[m - 1], previous, current});
+    previous = current;
   }
 }
 
+/// Worker count when the caller asks for "as many as useful": the SDF has few layers per build.
+constexpr int kMaxBuildThreads = 8;
+
 }  // namespace
+
+SdfBuildWorkers::SdfBuildWorkers() = default;
+SdfBuildWorkers::~SdfBuildWorkers() = default;
+SdfBuildWorkers::SdfBuildWorkers(const SdfBuildWorkers&) {}
+SdfBuildWorkers& SdfBuildWorkers::operator=(const SdfBuildWorkers&) {
+  return *this;
+}
+
+ForkJoinWorkers& SdfBuildWorkers::get(int threads) {
+  if (!workers_ || workers_->threads() != threads) {
+    workers_.reset();  // join the old threads before starting new ones
+    workers_ = std::make_unique<ForkJoinWorkers>(threads);
+  }
+  return *workers_;
+}
+
+void SignedDistanceField::setBuildThreads(int threads) {
+  if (threads < 1 || threads > kMaxBuildThreads) {
+    throw std::invalid_argument("SDF: build threads must be in [1, " +
+                                std::to_string(kMaxBuildThreads) + "], got " +
+                                std::to_string(threads));
+  }
+  buildThreads_ = threads;
+}
 
 void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation,
                                 const Eigen::Vector3d& boxMin, const Eigen::Vector3d& boxMax) {
@@ -85,21 +120,16 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
   if (row1 < row0 || col1 < col0) {
     throw std::invalid_argument("SDF: box does not overlap the map");
   }
-  sizeX_ = row1 - row0 + 1;
-  sizeY_ = col1 - col0 + 1;
-  sizeZ_ = std::max(2, static_cast<int>(std::floor((boxMax.z() - boxMin.z()) / r)) + 1);
-  resolution_ = r;
-  const Eigen::Vector2d c0 = grid.cellCenter(row0, col0);
-  origin_ = Eigen::Vector3d(c0.x(), c0.y(), boxMin.z());
-
-  const std::size_t layerSize = static_cast<std::size_t>(sizeX_) * sizeY_;
+  const int sizeX = row1 - row0 + 1;
+  const int sizeY = col1 - col0 + 1;
+  const std::size_t layerSize = static_cast<std::size_t>(sizeX) * sizeY;
   heights_.resize(layerSize);
   double minHeight = kInfinity;
   double maxHeight = -kInfinity;
-  for (int i = 0; i < sizeX_; ++i) {
-    for (int j = 0; j < sizeY_; ++j) {
+  for (int i = 0; i < sizeX; ++i) {
+    for (int j = 0; j < sizeY; ++j) {
       const double h = elevation(row0 + i, col0 + j);
-      heights_[static_cast<std::size_t>(i) * sizeY_ + j] = h;
+      heights_[static_cast<std::size_t>(i) * sizeY + j] = h;
       if (std::isfinite(h)) {
         minHeight = std::min(minHeight, h);
         maxHeight = std::max(maxHeight, h);
@@ -109,114 +139,186 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
   if (!std::isfinite(minHeight)) {
     throw std::invalid_argument("SDF: no cell with data inside the box");
   }
-  for (double& h : heights_) {
-    h = std::isfinite(h) ? h : minHeight;
+  sizeX_ = sizeX;
+  sizeY_ = sizeY;
+  sizeZ_ = std::max(2, static_cast<int>(std::floor((boxMax.z() - boxMin.z()) / r)) + 1);
+  resolution_ = r;
+  const Eigen::Vector2d c0 = grid.cellCenter(row0, col0);
+  origin_ = Eigen::Vector3d(c0.x(), c0.y(), boxMin.z());
+  minHeight_ = minHeight;
+  maxHeight_ = maxHeight;
+
+  // Height ranges of the rows and columns, shared by all layers: a row (column) whose cells are
+  // all at or below z has no cost in the negative part, all at or above z none in the positive.
+  rowMin_.assign(static_cast<std::size_t>(sizeX), kInfinity);
+  rowMax_.assign(static_cast<std::size_t>(sizeX), -kInfinity);
+  columnMin_.assign(static_cast<std::size_t>(sizeY), kInfinity);
+  columnMax_.assign(static_cast<std::size_t>(sizeY), -kInfinity);
+  for (int i = 0; i < sizeX; ++i) {
+    for (int j = 0; j < sizeY; ++j) {
+      double& h = heights_[static_cast<std::size_t>(i) * sizeY + j];
+      h = std::isfinite(h) ? h : minHeight;
+      rowMin_[static_cast<std::size_t>(i)] = std::min(rowMin_[static_cast<std::size_t>(i)], h);
+      rowMax_[static_cast<std::size_t>(i)] = std::max(rowMax_[static_cast<std::size_t>(i)], h);
+      columnMin_[static_cast<std::size_t>(j)] =
+          std::min(columnMin_[static_cast<std::size_t>(j)], h);
+      columnMax_[static_cast<std::size_t>(j)] =
+          std::max(columnMax_[static_cast<std::size_t>(j)], h);
+    }
+  }
+
+  heightsTransposed_.resize(layerSize);
+  for (int i = 0; i < sizeX; ++i) {
+    for (int j = 0; j < sizeY; ++j) {
+      heightsTransposed_[static_cast<std::size_t>(j) * sizeX + i] =
+          heights_[static_cast<std::size_t>(i) * sizeY + j];
+    }
   }
 
   values_.resize(layerSize * sizeZ_);
   gradients_.resize(values_.size());
-  layerCost_.resize(layerSize);
-  const auto longest = static_cast<std::size_t>(std::max(sizeX_, sizeY_));
-  lineIn_.resize(longest);
-  lineOut_.resize(longest);
-  scratch_.index.resize(longest);
-  scratch_.bound.resize(longest + 1);
-  scratch_.offset.resize(longest);
-  scratch_.envelope.resize(longest + 1);
-  if (scratch_.halfInverse.size() < longest) {
-    scratch_.halfInverse.resize(longest);
-    scratch_.halfInverse[0] = 0.0;
+  const auto longest = static_cast<std::size_t>(std::max(sizeX, sizeY));
+  if (halfInverse_.size() < longest) {
+    halfInverse_.resize(longest);
+    halfInverse_[0] = 0.0;
     for (std::size_t d = 1; d < longest; ++d) {
-      scratch_.halfInverse[d] = 0.5 / static_cast<double>(d);
+      halfInverse_[d] = 0.5 / static_cast<double>(d);
     }
   }
-  // Costs in cell units (divided by r^2): the transforms then need no scaling.
-  const double inverseR2 = 1.0 / (r * r);
-
-  // 2D transform (6.43) of layerCost_ in place: along y (contiguous rows), then along x.
-  // distanceTransform1d may run in place (it reads f[p] before writing out[p]); lines without any
-  // positive cost stay zero and are skipped.
-  auto transform2d = [&]() {
-    for (int i = 0; i < sizeX_; ++i) {
-      double* row = layerCost_.data() + static_cast<std::size_t>(i) * sizeY_;
-      if (std::any_of(row, row + sizeY_, [](double c) { return c > 0.0; })) {
-        distanceTransform1d(row, sizeY_, row, scratch_);
-      }
+  const int threads = std::min(buildThreads_, sizeZ_);
+  if (scratch_.size() < static_cast<std::size_t>(threads)) {
+    scratch_.resize(static_cast<std::size_t>(threads));
+  }
+  for (SdfLayerScratch& s : scratch_) {
+    s.cost.resize(layerSize);
+    s.toSolid.resize(layerSize);
+    s.toFree.resize(layerSize);
+    s.index.resize(longest);
+    s.bound.resize(longest + 1);
+    s.offset.resize(longest);
+    s.centreCost.resize(longest);
+  }
+  if (threads > 1) {
+    ForkJoinWorkers& workers = workers_.get(threads);
+    auto values = [this](int k, int worker) {
+      buildLayer(k, scratch_[static_cast<std::size_t>(worker)]);
+    };
+    workers.run(sizeZ_, values);
+    auto gradients = [this](int k, int /*worker*/) { layerGradients(k); };
+    workers.run(sizeZ_, gradients);
+  } else {
+    for (int k = 0; k < sizeZ_; ++k) {
+      buildLayer(k, scratch_[0]);
     }
-    for (int j = 0; j < sizeY_; ++j) {
-      bool positive = false;
-      for (int i = 0; i < sizeX_; ++i) {
-        const double value = layerCost_[static_cast<std::size_t>(i) * sizeY_ + j];
-        lineIn_[static_cast<std::size_t>(i)] = value;
-        positive = positive || value > 0.0;
-      }
-      if (!positive) {
-        continue;
-      }
-      distanceTransform1d(lineIn_.data(), sizeX_, lineOut_.data(), scratch_);
-      for (int i = 0; i < sizeX_; ++i) {
-        layerCost_[static_cast<std::size_t>(i) * sizeY_ + j] =
-            lineOut_[static_cast<std::size_t>(i)];
-      }
-    }
-  };
-
-  for (int k = 0; k < sizeZ_; ++k) {
-    const double z = origin_.z() + k * r;
-    float* layer = values_.data() + layerSize * k;
-    // Distance to the terrain (6.42): zero below a column's top, (z - h)^2 above.
-    // Above all columns only this part is non-zero; below all columns only the free part.
-    if (z > minHeight) {
-      for (std::size_t c = 0; c < layerSize; ++c) {
-        const double dz = std::max(0.0, z - heights_[c]);
-        layerCost_[c] = dz * dz * inverseR2;
-      }
-      transform2d();
-      for (std::size_t c = 0; c < layerSize; ++c) {
-        layer[c] = static_cast<float>(r * std::sqrt(layerCost_[c]));
-      }
-    } else {
-      std::fill(layer, layer + layerSize, 0.0F);
-    }
-    // Distance to free space (negative part): zero above a column's top, (h - z)^2 below.
-    if (z < maxHeight) {
-      for (std::size_t c = 0; c < layerSize; ++c) {
-        const double dz = std::max(0.0, heights_[c] - z);
-        layerCost_[c] = dz * dz * inverseR2;
-      }
-      transform2d();
-      for (std::size_t c = 0; c < layerSize; ++c) {
-        layer[c] -= static_cast<float>(r * std::sqrt(layerCost_[c]));
-      }
+    for (int k = 0; k < sizeZ_; ++k) {
+      layerGradients(k);
     }
   }
-  computeGradients();
 }
 
-void SignedDistanceField::computeGradients() {
-  // Central differences between neighbouring voxels, one-sided at the grid border.
-  const float inverse = static_cast<float>(1.0 / resolution_);
-  const std::ptrdiff_t strideY = 1;
-  const std::ptrdiff_t strideX = sizeY_;
-  const std::ptrdiff_t strideZ = static_cast<std::ptrdiff_t>(sizeX_) * sizeY_;
-  // Difference quotient along one axis at position `at` of `size` voxels.
-  auto along = [inverse](const float* v, int at, int size, std::ptrdiff_t stride) {
-    if (size < 2) {
-      return 0.0F;
-    }
-    const int lo = at > 0 ? -1 : 0;
-    const int hi = at + 1 < size ? 1 : 0;
-    return (v[hi * stride] - v[lo * stride]) * inverse / static_cast<float>(hi - lo);
-  };
-  for (int k = 0; k < sizeZ_; ++k) {
-    for (int i = 0; i < sizeX_; ++i) {
-      const std::size_t base = index(i, 0, k);
-      for (int j = 0; j < sizeY_; ++j) {
-        const float* v = values_.data() + base + j;
-        gradients_[base + j] =
-            Eigen::Vector3f(along(v, i, sizeX_, strideX), along(v, j, sizeY_, strideY),
-                            along(v, k, sizeZ_, strideZ));
+void SignedDistanceField::buildLayer(int k, SdfLayerScratch& s) {
+  const int nx = sizeX_;
+  const int ny = sizeY_;
+  const std::size_t layerSize = static_cast<std::size_t>(nx) * ny;
+  const double r = resolution_;
+  // Costs in cell units (divided by r^2): the transforms then need no scaling.
+  const double inverseR2 = 1.0 / (r * r);
+  const double z = origin_.z() + k * r;
+  const double* halfInverse = halfInverse_.data();
+  double* lines = s.cost.data();
+
+  // One part of the 2D transform (6.43) into `out` [i][j]: costs (6.42) computed directly in
+  // the transposed layout [j][i] from heightsTransposed_ and transformed along x on its
+  // (contiguous) lines, transposed into `out` and transformed along y on its rows. Lines without
+  // cost stay zero; rows whose voxels all take their value from the other part are not
+  // transformed along y (their entries are never read).
+  auto transformPart = [&](bool solid, double* out) {
+    const std::vector<double>& columnRange = solid ? columnMin_ : columnMax_;
+    const std::vector<double>& rowRange = solid ? rowMin_ : rowMax_;
+    for (int j = 0; j < ny; ++j) {
+      double* line = lines + static_cast<std::size_t>(j) * nx;
+      const double range = columnRange[static_cast<std::size_t>(j)];
+      if (solid ? !(range < z) : !(range > z)) {
+        std::fill(line, line + nx, 0.0);
+        continue;
       }
+      const double* hc = heightsTransposed_.data() + static_cast<std::size_t>(j) * nx;
+      for (int i = 0; i < nx; ++i) {
+        const double dz = std::max(0.0, solid ? z - hc[i] : hc[i] - z);
+        line[i] = dz * dz * inverseR2;
+      }
+      distanceTransform1d(line, nx, line, halfInverse, s);
+    }
+    for (int i = 0; i < nx; ++i) {
+      double* row = out + static_cast<std::size_t>(i) * ny;
+      for (int j = 0; j < ny; ++j) {
+        row[j] = lines[static_cast<std::size_t>(j) * nx + i];
+      }
+      const double range = rowRange[static_cast<std::size_t>(i)];
+      if (solid ? range < z : range > z) {
+        distanceTransform1d(row, ny, row, halfInverse, s);
+      }
+    }
+  };
+
+  float* layer = values_.data() + layerSize * k;
+  // A voxel inside a column (z < h) is at distance 0 from the solid and takes minus its distance
+  // to free space; any other voxel is at distance 0 from free space and takes its distance to
+  // the solid. Above all columns only the positive part exists, below all only the negative.
+  const bool anySolidPart = z > minHeight_;
+  const bool anyFreePart = z < maxHeight_;
+  double* toSolid = s.toSolid.data();
+  double* toFree = s.toFree.data();
+  if (anySolidPart) {
+    transformPart(true, toSolid);
+  } else {
+    std::fill(toSolid, toSolid + layerSize, 0.0);
+  }
+  if (anyFreePart) {
+    transformPart(false, toFree);
+  } else {
+    std::fill(toFree, toFree + layerSize, 0.0);
+  }
+  const double* h = heights_.data();
+  for (std::size_t c = 0; c < layerSize; ++c) {
+    const bool inside = h[c] > z;
+    const float distance = static_cast<float>(r * std::sqrt(inside ? toFree[c] : toSolid[c]));
+    layer[c] = inside ? 0.0F - distance : distance;
+  }
+}
+
+void SignedDistanceField::layerGradients(int k) {
+  // Central differences between neighbouring voxels, one-sided at the grid border:
+  // (v[hi] - v[lo]) / ((hi - lo) r). The factors 1 / (2 r) and 1 / r are exact power-of-two
+  // multiples of each other, so the per-row factors below round like the quotient.
+  const float inverse = static_cast<float>(1.0 / resolution_);
+  const int nx = sizeX_;
+  const int ny = sizeY_;
+  const std::size_t layerSize = static_cast<std::size_t>(nx) * ny;
+  const float* layer = values_.data() + layerSize * k;
+  // Neighbour layers along z (the layer itself at the border) and the factor of their difference.
+  const int kLo = k > 0 ? k - 1 : k;
+  const int kHi = k + 1 < sizeZ_ ? k + 1 : k;
+  const float* below = values_.data() + layerSize * kLo;
+  const float* above = values_.data() + layerSize * kHi;
+  const float factorZ = kHi == kLo ? 0.0F : inverse / static_cast<float>(kHi - kLo);
+  for (int i = 0; i < nx; ++i) {
+    const int iLo = i > 0 ? i - 1 : i;
+    const int iHi = i + 1 < nx ? i + 1 : i;
+    const float factorX = iHi == iLo ? 0.0F : inverse / static_cast<float>(iHi - iLo);
+    const std::size_t row = static_cast<std::size_t>(i) * ny;
+    const float* v = layer + row;
+    const float* vxLo = layer + static_cast<std::size_t>(iLo) * ny;
+    const float* vxHi = layer + static_cast<std::size_t>(iHi) * ny;
+    const float* vzLo = below + row;
+    const float* vzHi = above + row;
+    Eigen::Vector3f* g = gradients_.data() + layerSize * k + row;
+    for (int j = 0; j < ny; ++j) {
+      const int jLo = j > 0 ? j - 1 : j;
+      const int jHi = j + 1 < ny ? j + 1 : j;
+      const float factorY = jHi == jLo ? 0.0F : inverse / static_cast<float>(jHi - jLo);
+      g[j] = Eigen::Vector3f((vxHi[j] - vxLo[j]) * factorX, (v[jHi] - v[jLo]) * factorY,
+                             (vzHi[j] - vzLo[j]) * factorZ);
     }
   }
 }

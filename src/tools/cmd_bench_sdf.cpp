@@ -31,6 +31,7 @@ int runBenchSdf(const std::vector<std::string>& args) {
   parser.addInt("repeats", 200, "", "timed builds");
   parser.addInt("queries", 1000000, "", "timed queries (batches of 10000)");
   parser.addInt("seed", 1, "", "seed of the query points");
+  parser.addInt("threads", 2, "", "build threads (the caller included; z-layers in parallel)");
   if (!parser.parse(args)) {
     return 0;
   }
@@ -39,9 +40,12 @@ int runBenchSdf(const std::vector<std::string>& args) {
   const int nz = parser.getInt("nz");
   const int repeats = parser.getInt("repeats");
   const int queries = parser.getInt("queries");
-  if (!(r > 0.0) || nxy < 1 || nz < 2 || repeats < 1 || queries < 10000) {
+  const int threads = parser.getInt("threads");
+  if (!(r > 0.0) || nxy < 1 || nz < 2 || repeats < 1 || queries < 10000 || threads < 1 ||
+      threads > 8) {
     throw pmpc::cli::UsageError(
-        "need --resolution > 0, --nxy >= 1, --nz >= 2, --repeats >= 1, --queries >= 10000");
+        "need --resolution > 0, --nxy >= 1, --nz >= 2, --repeats >= 1, --queries >= 10000, "
+        "--threads in [1, 8]");
   }
   const ElevationMap map =
       loadElevationMapFromPng(parser.getString("terrain"), r, parser.getDouble("height-scale"));
@@ -55,6 +59,7 @@ int runBenchSdf(const std::vector<std::string>& args) {
   const Eigen::Vector3d boxMax(boxMin.x() + nxy * r - 1e-6, boxMin.y() + nxy * r - 1e-6,
                                boxMin.z() + (nz - 1) * r + 1e-6);
   SignedDistanceField sdf;
+  sdf.setBuildThreads(threads);
   pmpc::cli::progress("bench sdf", "timing " + std::to_string(repeats) + " builds");
   const auto build =
       pmpc::cli::timeRepeated(3, repeats, [&] { sdf.build(map.geometry, filled, boxMin, boxMax); });
@@ -82,6 +87,7 @@ int runBenchSdf(const std::vector<std::string>& args) {
     *v /= kBatch;
   }
   nlohmann::json result = {{"voxels", sdf.voxelCount()},
+                           {"threads", threads},
                            {"size", {sdf.sizeX(), sdf.sizeY(), sdf.sizeZ()}},
                            {"build", pmpc::cli::toJson(build)},
                            {"query_per_call", pmpc::cli::toJson(perQuery)},

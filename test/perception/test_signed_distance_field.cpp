@@ -1,8 +1,10 @@
 // SDF (Appendix A, eqs. 6.40-6.44) against a brute-force 3D distance to the terrain columns.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <random>
 
+#include "../common/malloc_counter.h"  // defines `allocations` (counting malloc)
 #include "pmpc_perception/map_filters.h"
 #include "pmpc_perception/signed_distance_field.h"
 
@@ -44,6 +46,27 @@ Layer randomHeights(int rows, int cols, std::mt19937& rng) {
   return h;
 }
 
+struct BruteForceComparison {
+  double worst = 0.0;  ///< max |voxel value - brute-force distance|
+  int negative = 0;    ///< voxels inside the terrain
+};
+
+/// Every voxel of `sdf` against the brute-force signed distance to the columns of (grid, h).
+BruteForceComparison compareWithBruteForce(const SignedDistanceField& sdf, const GridGeometry& grid,
+                                           const Layer& h) {
+  BruteForceComparison c;
+  for (int k = 0; k < sdf.sizeZ(); ++k) {
+    for (int i = 0; i < sdf.sizeX(); ++i) {
+      for (int j = 0; j < sdf.sizeY(); ++j) {
+        const double expected = bruteForceSignedDistance(grid, h, sdf.voxelCenter(i, j, k));
+        c.worst = std::max(c.worst, std::abs(sdf.voxelValue(i, j, k) - expected));
+        c.negative += expected < 0 ? 1 : 0;
+      }
+    }
+  }
+  return c;
+}
+
 TEST(SignedDistanceField, MatchesBruteForceOnSmallRandomMaps) {
   std::mt19937 rng(42);
   for (int trial = 0; trial < 6; ++trial) {
@@ -57,20 +80,9 @@ TEST(SignedDistanceField, MatchesBruteForceOnSmallRandomMaps) {
     sdf.build(grid, h, Eigen::Vector3d(-1, -1, -0.2), Eigen::Vector3d(5, 5, 0.8));
     ASSERT_EQ(sdf.sizeX(), grid.rows);
     ASSERT_EQ(sdf.sizeY(), grid.cols);
-    double worst = 0.0;
-    int negative = 0;
-    for (int k = 0; k < sdf.sizeZ(); ++k) {
-      for (int i = 0; i < sdf.sizeX(); ++i) {
-        for (int j = 0; j < sdf.sizeY(); ++j) {
-          const Eigen::Vector3d p = sdf.voxelCenter(i, j, k);
-          const double expected = bruteForceSignedDistance(grid, h, p);
-          worst = std::max(worst, std::abs(sdf.voxelValue(i, j, k) - expected));
-          negative += expected < 0 ? 1 : 0;
-        }
-      }
-    }
-    EXPECT_LE(worst, 1e-6) << "trial " << trial;
-    EXPECT_GT(negative, 0);
+    const BruteForceComparison c = compareWithBruteForce(sdf, grid, h);
+    EXPECT_LE(c.worst, 1e-6) << "trial " << trial;
+    EXPECT_GT(c.negative, 0);
   }
 }
 
@@ -178,6 +190,130 @@ TEST(SignedDistanceField, BadInputIsAClearError) {
   grid.resolution = 0.0;
   EXPECT_THROW(sdf.build(grid, h, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)),
                std::invalid_argument);
+}
+
+/// Terrain-like heights: steps, a ramp, noise and a few cells without data (NaN).
+Layer steppedHeights(int rows, int cols, std::mt19937& rng) {
+  std::uniform_real_distribution<double> noise(-0.01, 0.01);
+  std::uniform_int_distribution<int> pick(0, rows * cols - 1);
+  Layer h(rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) {
+      const double step = 0.15 * ((i / 6 + j / 9) % 4);
+      const double ramp = j > cols / 2 ? 0.02 * (j - cols / 2) : 0.0;
+      h(i, j) = static_cast<float>(step + ramp + noise(rng));
+    }
+  }
+  for (int n = 0; n < 12; ++n) {
+    h.data()[pick(rng)] = std::numeric_limits<float>::quiet_NaN();
+  }
+  return h;
+}
+
+bool sameBits(float a, float b) {
+  return std::memcmp(&a, &b, sizeof(float)) == 0;
+}
+
+/// Number of voxels whose value or gradient differs in any bit between a and b.
+int differingVoxels(const SignedDistanceField& a, const SignedDistanceField& b) {
+  int differing = 0;
+  for (int k = 0; k < a.sizeZ(); ++k) {
+    for (int i = 0; i < a.sizeX(); ++i) {
+      for (int j = 0; j < a.sizeY(); ++j) {
+        const Eigen::Vector3f ga = a.voxelGradient(i, j, k);
+        const Eigen::Vector3f gb = b.voxelGradient(i, j, k);
+        const bool same = sameBits(a.voxelValue(i, j, k), b.voxelValue(i, j, k)) &&
+                          sameBits(ga.x(), gb.x()) && sameBits(ga.y(), gb.y()) &&
+                          sameBits(ga.z(), gb.z());
+        differing += same ? 0 : 1;
+      }
+    }
+  }
+  return differing;
+}
+
+TEST(SignedDistanceField, ParallelBuildEqualsSerialBuildBitForBit) {
+  std::mt19937 rng(3);
+  GridGeometry grid;
+  grid.resolution = 0.04;
+  grid.rows = 47;
+  grid.cols = 53;
+  SignedDistanceField serial;
+  serial.setBuildThreads(1);
+  SignedDistanceField twoThreads;  // default: 2
+  SignedDistanceField threeThreads;
+  threeThreads.setBuildThreads(3);
+  ASSERT_EQ(twoThreads.buildThreads(), 2);
+  // Several maps and boxes through the same objects: kept workers and scratch are reused.
+  for (int trial = 0; trial < 3; ++trial) {
+    const Layer h = steppedHeights(grid.rows, grid.cols, rng);
+    const Eigen::Vector3d boxMin(0.1 + 0.2 * trial, 0.05, -0.3 + 0.1 * trial);
+    const Eigen::Vector3d boxMax(1.8, 2.0 - 0.3 * trial, 1.1);
+    serial.build(grid, h, boxMin, boxMax);
+    twoThreads.build(grid, h, boxMin, boxMax);
+    threeThreads.build(grid, h, boxMin, boxMax);
+    ASSERT_GT(serial.voxelCount(), 10000);
+    ASSERT_EQ(twoThreads.voxelCount(), serial.voxelCount());
+    ASSERT_EQ(threeThreads.voxelCount(), serial.voxelCount());
+    EXPECT_EQ(differingVoxels(serial, twoThreads), 0) << "trial " << trial;
+    EXPECT_EQ(differingVoxels(serial, threeThreads), 0) << "trial " << trial;
+  }
+}
+
+TEST(SignedDistanceField, SerialAndParallelBuildsMatchBruteForceOnASteppedMap) {
+  std::mt19937 rng(11);
+  GridGeometry grid;
+  grid.resolution = 0.04;
+  grid.rows = 14;
+  grid.cols = 19;
+  const Layer h = steppedHeights(grid.rows, grid.cols, rng);
+  for (int threads : {1, 2}) {
+    SignedDistanceField sdf;
+    sdf.setBuildThreads(threads);
+    sdf.build(grid, h, Eigen::Vector3d(-1, -1, -0.2), Eigen::Vector3d(2, 2, 0.9));
+    // NaN cells are the lowest height of the box (build's contract).
+    const float lowest = h.unaryExpr([](float v) { return std::isnan(v) ? 1e9F : v; }).minCoeff();
+    const Layer filled = h.unaryExpr([lowest](float v) { return std::isnan(v) ? lowest : v; });
+    const BruteForceComparison c = compareWithBruteForce(sdf, grid, filled);
+    EXPECT_LE(c.worst, 1e-6) << threads << " thread(s)";
+    EXPECT_GT(c.negative, 0);
+  }
+}
+
+TEST(SignedDistanceField, RebuildOfTheSameSizeAllocatesNothing) {
+  std::mt19937 rng(5);
+  GridGeometry grid;
+  grid.resolution = 0.04;
+  grid.rows = 30;
+  grid.cols = 30;
+  const Layer first = steppedHeights(grid.rows, grid.cols, rng);
+  const Layer second = steppedHeights(grid.rows, grid.cols, rng);
+  for (int threads : {1, 2}) {
+    SignedDistanceField sdf;
+    sdf.setBuildThreads(threads);
+    const Eigen::Vector3d boxMin(0.0, 0.0, -0.2), boxMax(1.2, 1.2, 0.8);
+    sdf.build(grid, first, boxMin, boxMax);  // sizes the scratch, starts the workers
+    const long before = allocations.load();
+    sdf.build(grid, second, boxMin, boxMax);
+    sdf.build(grid, first, boxMin, boxMax);
+    EXPECT_EQ(allocations.load() - before, 0) << threads << " thread(s)";
+  }
+}
+
+TEST(SignedDistanceField, CopiesBuildOnTheirOwnAndThreadCountIsChecked) {
+  std::mt19937 rng(8);
+  GridGeometry grid;
+  grid.resolution = 0.05;
+  grid.rows = grid.cols = 12;
+  const Layer h = randomHeights(grid.rows, grid.cols, rng);
+  SignedDistanceField original;
+  original.build(grid, h, Eigen::Vector3d(0, 0, -0.1), Eigen::Vector3d(0.6, 0.6, 0.7));
+  SignedDistanceField copy = original;
+  EXPECT_EQ(differingVoxels(original, copy), 0);
+  copy.build(grid, h, Eigen::Vector3d(0, 0, -0.1), Eigen::Vector3d(0.6, 0.6, 0.7));
+  EXPECT_EQ(differingVoxels(original, copy), 0);
+  EXPECT_THROW(original.setBuildThreads(0), std::invalid_argument);
+  EXPECT_THROW(original.setBuildThreads(100), std::invalid_argument);
 }
 
 TEST(InflateNonSteppable, RaisesAndDilatesByOneCell) {

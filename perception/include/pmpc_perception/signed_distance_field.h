@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -8,13 +9,31 @@
 
 namespace pmpc::perception {
 
-/// Work arrays of the 1D lower-envelope distance transform (sized to the longest grid line).
-struct DistanceTransformScratch {
-  std::vector<int> index;           ///< parabola centres of the envelope
-  std::vector<double> bound;        ///< envelope breakpoints
-  std::vector<double> offset;       ///< f[q] + q^2 of each envelope parabola
-  std::vector<double> envelope;     ///< envelope at the half-integer points
-  std::vector<double> halfInverse;  ///< 1 / (2 d)
+/// Work arrays of one worker of the SDF build (sized to the box on the first build).
+struct SdfLayerScratch {
+  std::vector<double> cost;        ///< layer costs [j][i], transformed along x
+  std::vector<double> toSolid;     ///< positive part [i][j] (squared, cell units)
+  std::vector<double> toFree;      ///< negative part [i][j] (squared, cell units)
+  std::vector<int> index;          ///< parabola centres of the 1D lower envelope
+  std::vector<double> bound;       ///< envelope breakpoints
+  std::vector<double> offset;      ///< f[q] + q^2 of each envelope parabola
+  std::vector<double> centreCost;  ///< f[q] of each envelope parabola
+};
+
+class ForkJoinWorkers;
+
+/// Owns the build workers of one SDF; a copy of the field starts without workers.
+class SdfBuildWorkers {
+ public:
+  SdfBuildWorkers();
+  ~SdfBuildWorkers();
+  SdfBuildWorkers(const SdfBuildWorkers&);
+  SdfBuildWorkers& operator=(const SdfBuildWorkers&);
+  /// Workers for `threads` threads (started on the first call, restarted if the count changes).
+  ForkJoinWorkers& get(int threads);
+
+ private:
+  std::unique_ptr<ForkJoinWorkers> workers_;
 };
 
 /// Dense signed distance field of a 2.5D elevation map (Appendix A, eqs. 6.40-6.44).
@@ -28,8 +47,10 @@ struct DistanceTransformScratch {
 /// stored; queries interpolate the value trilinearly and return the exact gradient of that
 /// interpolant. Points outside the grid are clamped onto it.
 ///
-/// Build once per map; scratch memory is kept, so rebuilding a grid of the same size allocates
-/// nothing.
+/// The z-layers are independent: build() spreads them over `buildThreads()` threads (the caller
+/// plus persistent workers started on the first build); the result does not depend on the thread
+/// count. Build once per map; scratch memory and workers are kept, so rebuilding a grid of the
+/// same size allocates nothing.
 class SignedDistanceField {
  public:
   /// Builds over the box [boxMin, boxMax] (world). `elevation` must match `grid`; NaN cells are
@@ -37,6 +58,10 @@ class SignedDistanceField {
   /// overlap the map, is not finite, or if no cell in it has data.
   void build(const GridGeometry& grid, const Layer& elevation, const Eigen::Vector3d& boxMin,
              const Eigen::Vector3d& boxMax);
+
+  /// Threads used by build() (default 2, the caller included); 1 builds on the caller only.
+  void setBuildThreads(int threads);
+  int buildThreads() const { return buildThreads_; }
 
   double value(const Eigen::Vector3d& p) const;
   /// Value and its gradient (d value / d p) at p.
@@ -59,7 +84,10 @@ class SignedDistanceField {
   std::size_t index(int i, int j, int k) const {
     return (static_cast<std::size_t>(k) * sizeX_ + i) * sizeY_ + j;
   }
-  void computeGradients();
+  /// Values of z-layer k (positive and negative parts, eqs. 6.42-6.44) with worker scratch s.
+  void buildLayer(int k, SdfLayerScratch& s);
+  /// Central-difference gradients of z-layer k (needs the values of layers k - 1..k + 1).
+  void layerGradients(int k);
 
   int sizeX_ = 0;
   int sizeY_ = 0;
@@ -68,12 +96,17 @@ class SignedDistanceField {
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  ///< centre of voxel (0, 0, 0)
   std::vector<float> values_;
   std::vector<Eigen::Vector3f> gradients_;
-  // Scratch of the distance transforms.
-  std::vector<double> heights_;
-  std::vector<double> layerCost_;
-  std::vector<double> lineIn_;
-  std::vector<double> lineOut_;
-  DistanceTransformScratch scratch_;
+  // Per-build data shared by all layers.
+  std::vector<double> heights_;                ///< [i][j], NaN replaced by the lowest height
+  std::vector<double> heightsTransposed_;      ///< [j][i]
+  std::vector<double> rowMin_, rowMax_;        ///< height range of each row i
+  std::vector<double> columnMin_, columnMax_;  ///< height range of each column j
+  double minHeight_ = 0.0;
+  double maxHeight_ = 0.0;
+  std::vector<double> halfInverse_;       ///< 1 / (2 d) of the envelope breakpoints
+  std::vector<SdfLayerScratch> scratch_;  ///< one per thread
+  int buildThreads_ = 2;
+  SdfBuildWorkers workers_;
 };
 
 }  // namespace pmpc::perception
