@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "pmpc_perception/convex_region.h"
 #include "pmpc_sim/terrain_generators.h"
 #include "scenario/ground_truth_terrain.h"
 #include "scenario/scenario_definition.h"
@@ -134,8 +135,19 @@ TEST(PolygonDistance, ConvexPolygonByHand) {
   stance.polygon = {{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}};
   EXPECT_EQ(distanceToPlannedPolygon(stance, {2.05, 0.05, 0.3}), 0.0);
   EXPECT_NEAR(distanceToPlannedPolygon(stance, {2.0, 0.13, 0.3}), 0.03, 1e-12);
+  // The same region as half-spaces (perception's own conversion, 6.21): same distances off
+  // an edge, the larger edge distance off a corner.
+  pmpc::perception::polygonToHalfSpaces(stance.polygon, stance.planeToWorld, stance.halfSpaceA,
+                                        stance.halfSpaceB);
   stance.polygon.clear();
-  EXPECT_EQ(distanceToPlannedPolygon(stance, {9.0, 9.0, 9.0}), 0.0);  // no polygon: no check
+  ASSERT_EQ(stance.halfSpaceA.rows(), 4);
+  EXPECT_EQ(distanceToPlannedPolygon(stance, {2.05, 0.05, 0.3}), 0.0);
+  EXPECT_NEAR(distanceToPlannedPolygon(stance, {2.0, 0.13, 0.3}), 0.03, 1e-12);
+  EXPECT_NEAR(distanceToPlannedPolygon(stance, {2.0, 0.13, 0.5}), 0.03, 1e-12);   // along normal
+  EXPECT_NEAR(distanceToPlannedPolygon(stance, {2.13, 0.14, 0.3}), 0.04, 1e-12);  // corner
+  stance.halfSpaceA.resize(0, 3);
+  stance.halfSpaceB.resize(0);
+  EXPECT_EQ(distanceToPlannedPolygon(stance, {9.0, 9.0, 9.0}), 0.0);  // no region: no check
 }
 
 Observation feetAt(const std::array<Eigen::Vector3d, 4>& positions,

@@ -44,6 +44,12 @@ struct PlannedStance {
   /// (e.g. flat-ground fallback), and only the ground-truth face check applies.
   Eigen::Isometry3d planeToWorld = Eigen::Isometry3d::Identity();
   perception::Polygon2d polygon;
+  /// Alternatively the region in half-space form (6.21), h = A p + b >= 0 for world points p
+  /// (e.g. locomotion::FootPhase::halfSpaceA/B); used when `polygon` is empty. The distance off
+  /// the region is then max_i -(A_i p + b_i) / |A_i| (exact off an edge, a lower bound off a
+  /// corner).
+  Eigen::Matrix<double, Eigen::Dynamic, 3> halfSpaceA;
+  Eigen::VectorXd halfSpaceB;
 };
 
 /// Order statistics of a timing series a controller summarized itself [ms].

@@ -73,7 +73,18 @@ double distanceToConvexPolygon(const perception::Polygon2d& polygon, const Eigen
 
 double distanceToPlannedPolygon(const PlannedStance& stance, const Eigen::Vector3d& contactPoint) {
   if (stance.polygon.empty()) {
-    return 0.0;
+    if (stance.halfSpaceA.rows() == 0 || stance.halfSpaceB.size() != stance.halfSpaceA.rows()) {
+      return 0.0;  // no region planned (or a malformed one: nothing to check against)
+    }
+    double distance = 0.0;
+    for (Eigen::Index i = 0; i < stance.halfSpaceA.rows(); ++i) {
+      const double norm = stance.halfSpaceA.row(i).norm();
+      if (norm > 0.0) {
+        const double h = stance.halfSpaceA.row(i).dot(contactPoint) + stance.halfSpaceB[i];
+        distance = std::max(distance, -h / norm);
+      }
+    }
+    return distance;
   }
   const Eigen::Vector3d inPlane = stance.planeToWorld.inverse() * contactPoint;
   return distanceToConvexPolygon(stance.polygon, inPlane.head<2>());

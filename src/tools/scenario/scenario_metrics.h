@@ -38,7 +38,7 @@ std::string fallReason(const Eigen::Vector3d& basePosition, const Eigen::Matrix3
 double distanceToConvexPolygon(const perception::Polygon2d& polygon, const Eigen::Vector2d& point);
 
 /// Distance [m], within the plane of `stance`, from the contact point (projected onto that plane)
-/// to its polygon; 0 if the stance has no polygon.
+/// to its polygon, or its half-space violation (see PlannedStance); 0 if it has neither.
 double distanceToPlannedPolygon(const PlannedStance& stance, const Eigen::Vector3d& contactPoint);
 
 /// Deepest penetration [m] (>= 0) of spheres of `radius` at `centers` into the solid terrain.
