@@ -99,6 +99,11 @@ void discreteFlowLinearization(const SystemDynamics& dynamics, IntegratorType in
     stageInfo.time = info.time + tb.c[i] * dt;
     dynamics.flowMapLinearization(stageInfo, ws.xStage, u, ws.stage);
     ws.k[i] = ws.stage.f;
+    if (i == 0) {  // x_0 = x (explicit schemes): dx_0/dx = I, dx_0/du = 0, no products needed
+      ws.dkdx[0] = ws.stage.dfdx;
+      ws.dkdu[0] = ws.stage.dfdu;
+      continue;
+    }
     // k_i = f(x_i, u): dk_i/dx = fx dx_i/dx, dk_i/du = fx dx_i/du + fu.
     ws.dkdx[i].noalias() = ws.stage.dfdx * ws.dxStagedx;
     ws.dkdu[i] = ws.stage.dfdu;
