@@ -5,9 +5,11 @@ every run passed, 1 otherwise. The JSON lines are also written to --jsonl."""
 
 import argparse
 import json
+import struct
 import subprocess
 import sys
 import time
+import zlib
 
 SCENARIOS = ["flat", "soft_ground", "stepping_stones", "stairs", "gaps", "box",
              "obstacle_course", "push", "mass_error", "png", "stand"]
@@ -15,10 +17,32 @@ SCENARIOS = ["flat", "soft_ground", "stepping_stones", "stairs", "gaps", "box",
 SEEDED = {"stepping_stones", "obstacle_course"}
 
 
+PNG_TERRAIN = "/tmp/pmpc_scenario_steps.png"
+
+
+def write_steps_png(path, resolution=0.04, length=10.0, width=4.0):
+    """8-bit gray heightmap (grid_map convention: rows along x, row 0 at +x; columns along y):
+    flat for 1.5 m ahead of the centre, then 10 cm steps every 0.8 m (height scale 1 m)."""
+    rows, cols = int(length / resolution), int(width / resolution)
+    raw = b""
+    for row in range(rows):
+        x = (rows / 2 - row - 0.5) * resolution
+        step = 0 if x < 1.5 else 1 + int((x - 1.5) / 0.8)
+        gray = min(255, round(step * 25.5))
+        raw += b"\x00" + bytes([gray]) * cols
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data
+                + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+    with open(path, "wb") as out:
+        out.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", cols, rows, 8, 0, 0, 0, 0))
+                  + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
 def run(pmpc, name, seed, extra, timeout):
     command = [pmpc, "scenario", name, "--seed", str(seed)] + extra
     if name == "png":
-        command += ["--terrain-png", "test/perception/data/terrain.png"]
+        write_steps_png(PNG_TERRAIN)
+        command += ["--terrain-png", PNG_TERRAIN, "--distance", "3.5"]
     start = time.time()
     try:
         proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
