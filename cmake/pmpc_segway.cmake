@@ -15,6 +15,7 @@ pmpc_add_gtest(test_segway
     test/segway/test_segway_model.cpp
     test/segway/test_segway_clf.cpp
     test/segway/test_clf_nmpc.cpp
+    test/segway/test_segway_dense_kkt.cpp
   LIBS pmpc_segway)
 
 list(APPEND PMPC_CLI_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_reproduce_segway.cpp)

@@ -1,7 +1,9 @@
 // `pmpc reproduce segway`: thesis ch. 4 experiments on the planar Segway: Table 4.1 (average
-// input norm vs horizon), Fig. 4.4 (forced equilibrium x_d), Fig. 4.5 (cold-started SQP
-// convergence at N = 30) and per-step computation times (Table 4.2's columns).
+// input norm vs horizon), Fig. 4.2 (converged open-loop solutions at x(0), N = 20), Fig. 4.4
+// (forced equilibrium x_d), Fig. 4.5 (cold-started SQP convergence at N = 30) and per-step
+// computation times (Table 4.2's columns).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -9,6 +11,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,18 @@ namespace {
 
 using namespace pmpc::segway;
 constexpr double kPi = 3.14159265358979323846;
+
+/// Table 4.1 of the thesis (average input norm [A]; "–": failed to stabilize).
+constexpr const char* kThesisTable41 =
+    "| N | 1 | 10 | 20 | 30 | 40 | 50 |\n|---|---|---|---|---|---|---|\n"
+    "| CLF-QP | 1.085 | 1.085 | 1.085 | 1.085 | 1.085 | 1.085 |\n"
+    "| CLF-0 | 1.085 | 1.085 | 1.085 | 1.085 | 1.085 | 1.085 |\n"
+    "| CLF-All | 1.085 | 1.072 | 0.952 | 0.849 | 0.794 | 0.769 |\n"
+    "| LLS-N | 1.083 | 0.957 | 0.889 | 0.842 | 0.808 | 0.784 |\n"
+    "| LLS-All | 1.083 | 0.956 | 0.887 | 0.839 | 0.805 | 0.782 |\n"
+    "| NMPC-0.1 | – | – | 3.232 | 2.435 | 2.036 | 1.783 |\n"
+    "| NMPC-1 | – | 3.026 | 2.019 | 1.732 | 1.574 | 1.471 |\n"
+    "| NMPC-10 | 0.828 | 0.607 | 0.704 | 0.823 | 0.926 | 1.006 |\n";
 
 std::string fixed3(double v) {
   std::ostringstream s;
@@ -110,6 +125,70 @@ int runReproduceSegway(const std::vector<std::string>& args) {
     }
   }
   summary["table_4_1"] = tableJson;
+
+  // NMPC-beta with the terminal cost read literally as beta V(x_N) (ClfNmpcSettings::
+  // terminalCostPerNode = false), for comparison with the per-node units used above.
+  std::ostringstream literalTable;
+  literalTable << "| N |";
+  for (int N : horizons) {
+    literalTable << ' ' << N << " |";
+  }
+  literalTable << "\n|---|";
+  for (std::size_t i = 0; i < horizons.size(); ++i) {
+    literalTable << "---|";
+  }
+  literalTable << '\n';
+  for (double beta : {0.1, 1.0, 10.0}) {
+    pmpc::cli::progress("reproduce segway", "NMPC-beta, literal beta V: beta = " + fixed3(beta));
+    ControllerSpec spec = nmpcSpec(ClfNmpcFormulation::NmpcBeta, 1, true, beta);
+    literalTable << "| " << spec.name << " (beta V) |";
+    for (int N : horizons) {
+      spec.nmpc.horizon = N;
+      spec.nmpc.terminalCostPerNode = false;
+      const ClosedLoopResult r = runClosedLoop(clf, spec, stabilize);
+      literalTable << ' ' << (r.stabilized ? fixed3(r.averageInputNorm) : "–") << " |";
+    }
+    literalTable << '\n';
+  }
+
+  // ---- Fig. 4.2: converged open-loop solutions at x_hat = x(0), N = 20 ----------------------
+  std::ofstream fig42(out / "fig_4_2_initial_solutions.csv");
+  fig42 << "formulation,k,t,u,h_clf,h_lls,V\n";
+  std::ostringstream fig42Table;
+  fig42Table << "| formulation | SQP iterations | max_k h_CLF(x_k, u_k), k >= 1 | "
+                "max_k h_LLS(x_k), k >= 1 | u_0 [A] |\n|---|---|---|---|---|\n";
+  nlohmann::json fig42Json;
+  for (auto f : {ClfNmpcFormulation::Clf0, ClfNmpcFormulation::ClfAll, ClfNmpcFormulation::LlsN,
+                 ClfNmpcFormulation::LlsAll}) {
+    const ControllerSpec spec = nmpcSpec(f, 20, true);
+    pmpc::cli::progress("reproduce segway", "Fig. 4.2: " + spec.name);
+    const PredictedSolution sol =
+        solvePredictedSolution(clf, spec.nmpc, stabilize.initialState, thetaE);
+    if (!sol.converged) {
+      throw std::runtime_error("Fig. 4.2: " + spec.name + " did not converge: " + sol.failure);
+    }
+    double worstClf = -1e300, worstLls = -1e300;
+    for (std::size_t k = 0; k < sol.levelSet.size(); ++k) {
+      const bool hasInput = k < sol.input.size();
+      fig42 << spec.name << ',' << k << ',' << k * spec.nmpc.dt << ','
+            << (hasInput ? std::to_string(sol.input[k]) : "") << ','
+            << (hasInput ? std::to_string(sol.clfCondition[k]) : "") << ',' << sol.levelSet[k]
+            << ',' << sol.lyapunovValue[k] << '\n';
+      if (k >= 1) {
+        worstLls = std::max(worstLls, sol.levelSet[k]);
+        if (hasInput) {
+          worstClf = std::max(worstClf, sol.clfCondition[k]);
+        }
+      }
+    }
+    fig42Table << "| " << spec.name << " | " << sol.iterations << " | " << worstClf << " | "
+               << worstLls << " | " << fixed3(sol.input.front()) << " |\n";
+    fig42Json[spec.name] = {{"iterations", sol.iterations},
+                            {"max_h_clf_k_ge_1", worstClf},
+                            {"max_h_lls_k_ge_1", worstLls}};
+  }
+  fig42.close();
+  summary["fig_4_2_n20"] = fig42Json;
 
   // ---- Fig. 4.3 / 4.4 trajectories and computation times at N = 30 -------------------------
   ClosedLoopSettings forced = stabilize;
@@ -211,7 +290,18 @@ int runReproduceSegway(const std::vector<std::string>& args) {
   }
   md << "\n\"–\": not stabilized: V(x(2 s)) > " << stabilize.rateMargin
      << " V(x(0)) exp(-gamma 2 s) (slower than the CLF's guaranteed rate), fell over, or QP "
-        "failure; details in table_4_1.csv.\n\n";
+        "failure; details in table_4_1.csv. NMPC-beta's terminal cost is beta V(x_N) / dt "
+        "(V in the units of the node sum of eta'Q eta, experiments/segway/README.md).\n\n"
+     << "Thesis Table 4.1 (its CLF gains, Q, slack weights and motor constant are not "
+        "published):\n\n"
+     << kThesisTable41 << '\n'
+     << "NMPC-beta with the terminal cost read literally as beta V(x_N):\n\n"
+     << literalTable.str() << '\n';
+  md << "## Fig. 4.2: converged open-loop solutions at x_hat = [0, pi/8, 0, 0], N = 20\n\n"
+     << "Predicted inputs, h_CLF = V_dot + alpha_3 (4.15) and h_LLS = V(x_k) - V(x_hat) "
+        "exp(-gamma k dt) (4.16) along the horizon (<= 0: the bound holds); "
+        "fig_4_2_initial_solutions.csv, fig_4_2.png.\n\n"
+     << fig42Table.str() << '\n';
   md << "## Fig. 4.3 / 4.4 (N = 30)\n\nTrajectories: fig_4_3_stabilize.csv, fig_4_4_forced.csv "
         "(plots fig_4_3.png, fig_4_4.png). Forced equilibrium x_d = [0, pi/8, 0, 0] from x_e:\n\n"
      << forcedTable.str() << '\n';

@@ -6,12 +6,6 @@
 
 namespace pmpc::segway {
 
-namespace {
-constexpr double kNotABoxRow = 1e-200;
-constexpr double kRetryRegularization = 1e-8;
-constexpr double kProximal = 1e-6;
-}  // namespace
-
 std::string formulationName(const ClfNmpcSettings& settings) {
   const std::string gn = settings.modifiedHessian ? "" : "^GN";
   switch (settings.formulation) {
@@ -69,6 +63,10 @@ ClfNmpcController::ClfNmpcController(const SegwayClf& clf, const ClfNmpcSettings
       u_[i].setZero(dims.nu[i]);
     }
   }
+}
+
+double ClfNmpcController::terminalWeight() const {
+  return settings_.terminalCostPerNode ? settings_.beta / settings_.dt : settings_.beta;
 }
 
 bool ClfNmpcController::hasClfRow(int k) const {
@@ -159,10 +157,8 @@ void ClfNmpcController::buildQp() {
   const Matrix4 hessStage = 2.0 * E.transpose() * clf_.Q() * E;
 
   qp_.x0 = xHat_ - x_[0];
-  // Every stage gets a small proximal term eps ||dx||^2 in the QP Hessian: it leaves the SQP's
-  // fixed points unchanged (the step vanishes there) and keeps ocs2's Riccati recursion away from
-  // the merely semi-definite value Hessians (CLF-NMPC has no state cost) on which its square-root
-  // factorization loses accuracy.
+  // CLF-NMPC has no state cost: the state Hessians are zero (or the LLS curvature), so the QP's
+  // value Hessians are only semi-definite; ocs2's Riccati recursion handles that exactly.
   for (int k = 0; k < N_; ++k) {
     const auto i = static_cast<std::size_t>(k);
     ocs2::OcpQpStage& st = qp_.stages[i];
@@ -191,7 +187,6 @@ void ClfNmpcController::buildQp() {
     st.r[0] = uk;
     st.R(1, 1) = Z;
     st.r[1] = z + Z * sk;
-    st.Q.diagonal().setConstant(kProximal);
     if (nmpc) {
       const Vector2 e = clf_.eta(xk, thetaDesired_);
       st.Q += hessStage;
@@ -217,10 +212,6 @@ void ClfNmpcController::buildQp() {
     } else if (hasLlsRow(k)) {
       st.Cx.row(3) = -clf_.gradient(xk, thetaDesired_);
       st.Cu(3, 1) = 1.0;
-      // Workaround (ocs2_core InteriorPointSolver): a row with exactly one input entry is taken
-      // as a pure input box row even when it has state entries, and its Cx part is dropped from
-      // the Newton system. A negligible second input entry keeps this state row general.
-      st.Cu(3, 0) = kNotABoxRow;
       st.c[3] = sk - levelSetConstraint(xk, k);
       if (modified) {
         st.Q += z_[i][3] * hessV;
@@ -233,12 +224,12 @@ void ClfNmpcController::buildQp() {
   const double sN = x_.back()[4];
   st.Q.setZero();
   st.q.setZero();
-  st.Q.diagonal().setConstant(kProximal);
   st.Q(4, 4) = Z;
   st.q[4] = z + Z * sN;
   if (nmpc) {
-    st.Q.topLeftCorner<4, 4>() += settings_.beta * hessV;
-    st.q.head<4>() += settings_.beta * clf_.gradient(xN, thetaDesired_).transpose();
+    const double weight = terminalWeight();
+    st.Q.topLeftCorner<4, 4>() += weight * hessV;
+    st.q.head<4>() += weight * clf_.gradient(xN, thetaDesired_).transpose();
   }
   st.Cx.setZero();
   st.Cx(0, 4) = 1.0;
@@ -256,17 +247,7 @@ void ClfNmpcController::buildQp() {
 ClfNmpcIteration ClfNmpcController::iterate() {
   buildQp();
   ClfNmpcIteration info;
-  ocs2::QpStatus status = solver_.solve(qp_, solution_);
-  if (!status.success) {
-    // Rare numerical failures of the interior-point Newton systems (Riccati pivots of the
-    // ill-conditioned late iterations, see the report of issue 11): retry once with a tiny
-    // proximal term on the states, which changes the step by O(1e-8).
-    for (auto& stage : qp_.stages) {
-      stage.Q.diagonal().array() += kRetryRegularization;
-    }
-    status = solver_.solve(qp_, solution_);
-    info.retried = true;
-  }
+  const ocs2::QpStatus status = solver_.solve(qp_, solution_);
   info.success = status.success;
   info.message = status.message;
   info.qpIterations = status.iterations;
@@ -321,7 +302,7 @@ ClfNmpcMetrics ClfNmpcController::evaluateMetrics() {
       const double sN = x_[i][4];
       m.cost += z * sN + 0.5 * Z * sN * sN;
       if (nmpc) {
-        m.cost += settings_.beta * clf_.value(x_[i].head<4>(), thetaDesired_);
+        m.cost += terminalWeight() * clf_.value(x_[i].head<4>(), thetaDesired_);
       }
     }
     m.lagrangianGradient += gx.lpNorm<1>();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <string>
 
 namespace pmpc::segway {
 
@@ -144,6 +145,42 @@ std::vector<ConvergenceSample> runConvergenceStudy(const SegwayClf& clf,
     previousCost = sample.metrics.cost;
   }
   return samples;
+}
+
+PredictedSolution solvePredictedSolution(const SegwayClf& clf, const ClfNmpcSettings& settings,
+                                         const Vector4& xHat, double thetaDesired,
+                                         int maxIterations, double tolerance) {
+  ClfNmpcController nmpc(clf, settings);
+  nmpc.setProblem(xHat, thetaDesired);
+  nmpc.initializeAtMeasurement();
+  PredictedSolution result;
+  double previousCost = nmpc.evaluateMetrics().cost;
+  for (int i = 1; i <= maxIterations && !result.converged; ++i) {
+    const ClfNmpcIteration info = nmpc.iterate();
+    result.iterations = i;
+    if (!info.success) {
+      result.failure = "QP failed at iteration " + std::to_string(i) + ": " + info.message;
+      break;
+    }
+    const ClfNmpcMetrics m = nmpc.evaluateMetrics();
+    result.converged =
+        m.constraintViolation <= tolerance && std::abs(m.cost - previousCost) <= tolerance;
+    previousCost = m.cost;
+  }
+  if (!result.converged && result.failure.empty()) {
+    result.failure = "iteration limit";
+  }
+  const int N = settings.horizon;
+  for (int k = 0; k <= N; ++k) {
+    const Vector4 xk = nmpc.state(k);
+    if (k < N) {
+      result.input.push_back(nmpc.input(k));
+      result.clfCondition.push_back(clf.clfConstraint(xk, nmpc.input(k), thetaDesired));
+    }
+    result.levelSet.push_back(nmpc.levelSetConstraint(xk, k));
+    result.lyapunovValue.push_back(clf.value(xk, thetaDesired));
+  }
+  return result;
 }
 
 }  // namespace pmpc::segway

@@ -27,6 +27,12 @@ struct ClfNmpcSettings {
   /// LLS only: keep mu_k * Hessian(h_LLS) in the QP Hessian (4.19); false = Gauss-Newton (4.18).
   bool modifiedHessian = true;
   double beta = 1.0;  ///< NmpcBeta terminal weight on V (4.25a)
+  /// NmpcBeta: terminal cost beta V(x_N) / dt (true) or beta V(x_N) (false). V = eta'P eta with
+  /// A'P + PA = -Q (4.22) is the integral of eta'Q eta over time along the feedback-linearized
+  /// closed loop, while (4.25a) adds eta'Q eta once per node, i.e. approximates that integral
+  /// divided by dt. V / dt is therefore the cost-to-go in the units of the node sum, and beta
+  /// compares the terminal cost with it (beta = 1: the tail of the state cost, input cost aside).
+  bool terminalCostPerNode = true;
   SlackPenalty slack;
   ocs2::InteriorPointSettings interiorPoint;
 };
@@ -38,7 +44,6 @@ struct ClfNmpcIteration {
   bool success = false;
   std::string message;
   int qpIterations = 0;
-  bool retried = false;   ///< the first QP solve failed and was regularized
   double stepNorm = 0.0;  ///< ||dw||_2 over states, inputs and slacks
 };
 
@@ -88,6 +93,11 @@ class ClfNmpcController {
   const ClfNmpcSettings& settings() const { return settings_; }
   const SegwayClf& clf() const { return clf_; }
 
+  /// The QP that the last iterate() solved (built at the iterate before its step) and the
+  /// solver's primal-dual solution of it: for independent checks of the step.
+  const ocs2::OcpQp& lastQp() const { return qp_; }
+  const ocs2::OcpQpSolution& lastQpSolution() const { return solution_; }
+
   bool hasClfRow(int k) const;
   bool hasLlsRow(int k) const;
   /// h_LLS(x, k) = V(x) - V(x_hat) exp(-gamma k dt) (4.16).
@@ -97,6 +107,8 @@ class ClfNmpcController {
   /// Builds qp_ at the current iterate (needs multipliers for the modified Hessian).
   void buildQp();
   int stabilityRow(int k) const { return k < N_ ? 3 : 1; }
+  /// Weight of V(x_N) in the NMPC-beta cost (see ClfNmpcSettings::terminalCostPerNode).
+  double terminalWeight() const;
 
   SegwayClf clf_;
   ClfNmpcSettings settings_;

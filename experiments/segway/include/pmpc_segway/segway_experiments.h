@@ -65,4 +65,21 @@ std::vector<ConvergenceSample> runConvergenceStudy(const SegwayClf& clf,
                                                    const Vector4& xHat, double thetaDesired,
                                                    int maxIterations, double tolerance = 1e-6);
 
+/// The open-loop solution of one formulation at x_hat (Fig. 4.2): full-step SQP from the
+/// measurement (states at x_hat, inputs zero) until converged, then the predicted inputs and the
+/// stability conditions along the horizon.
+struct PredictedSolution {
+  bool converged = false;
+  int iterations = 0;
+  std::string failure;                ///< QP failure or iteration limit (empty if converged)
+  std::vector<double> input;          ///< u_k, k = 0..N-1
+  std::vector<double> clfCondition;   ///< h_CLF(x_k, u_k) = V_dot + alpha_3, k = 0..N-1 (4.15)
+  std::vector<double> levelSet;       ///< h_LLS(x_k) = V(x_k) - V(x_hat) e^{-gamma k dt}, k = 0..N
+  std::vector<double> lyapunovValue;  ///< V(x_k), k = 0..N
+};
+
+PredictedSolution solvePredictedSolution(const SegwayClf& clf, const ClfNmpcSettings& settings,
+                                         const Vector4& xHat, double thetaDesired,
+                                         int maxIterations = 200, double tolerance = 1e-8);
+
 }  // namespace pmpc::segway
