@@ -11,6 +11,10 @@ max_iterations: 1
 # Step norm ||dw||_2 and relative cost change below which the SQP reports convergence.
 step_tolerance: 1.0e-8
 cost_tolerance: 1.0e-12
+# KKT stopping: primal residual (max-abs defect, equality and hard-inequality violation) and dual
+# residual (max-abs gradient of the projected QP Lagrangian at the iterate) both below these.
+primal_tolerance: 1.0e-9
+dual_tolerance: 1.0e-9
 # Threads of the LQ approximation (results are bit-identical for any count).
 threads: 1
 

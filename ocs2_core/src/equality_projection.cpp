@@ -1,7 +1,9 @@
 #include "ocs2_core/constraint/equality_projection.h"
 
-#include <Eigen/QR>
+#include <Eigen/Householder>
 #include <cmath>
+
+#include "kernels/eigen_kernels.h"
 
 namespace ocs2 {
 
@@ -13,65 +15,126 @@ bool computeEqualityProjection(const VectorFunctionLinearApproximation& g,
   if (m > nu) {
     return false;
   }
+  out.rank = m;
   if (m == 0) {
     out.Pu.setIdentity(nu, nu);
     out.Px.setZero(nu, nx);
     out.p.setZero(nu);
-    out.rank = 0;
+    out.basis.setIdentity(nu, nu);
+    out.Y.resize(0, nx);
+    out.y.resize(0);
     return true;
   }
-  // Du' = Q R: the first m columns of Q span range(Du'), the remaining ones null(Du).
-  ws.DuT = g.dfdu.transpose();
-  Eigen::HouseholderQR<Eigen::Ref<matrix_t>> qr(ws.DuT);
-  ws.Rfactor = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
-  const scalar_t maxDiag = ws.Rfactor.diagonal().cwiseAbs().maxCoeff();
-  if (!(maxDiag > 0.0) || !std::isfinite(maxDiag) ||
-      ws.Rfactor.diagonal().cwiseAbs().minCoeff() <= 1e-10 * maxDiag) {
+  // Householder QR of Du' (nu x m), unpivoted, in place (the public reflector primitives need no
+  // allocation): the first m columns of Q span range(Du'), the remaining ones null(Du).
+  ws.DuT.resize(nu, m);
+  kernels::transpose(g.dfdu, ws.DuT);
+  ws.householder.resize(m);
+  ws.work.resize(nu);
+  for (int j = 0; j < m; ++j) {
+    const int rows = nu - j;
+    scalar_t beta = 0.0;
+    ws.DuT.col(j).tail(rows).makeHouseholderInPlace(ws.householder[j], beta);
+    ws.DuT(j, j) = beta;
+    if (j + 1 < m) {
+      ws.DuT.bottomRightCorner(rows, m - j - 1)
+          .applyHouseholderOnTheLeft(ws.DuT.col(j).tail(rows - 1), ws.householder[j],
+                                     ws.work.data());
+    }
+  }
+  const auto diagonal = ws.DuT.topRows(m).diagonal().cwiseAbs();
+  const scalar_t maxDiag = diagonal.maxCoeff();
+  if (!(maxDiag > 0.0) || !std::isfinite(maxDiag) || diagonal.minCoeff() <= 1e-10 * maxDiag) {
     return false;
   }
-  ws.Q.setIdentity(nu, nu);
-  qr.householderQ().applyThisOnTheLeft(ws.Q, ws.work);
-  out.Pu = ws.Q.rightCols(nu - m);
-  // Du^+ = Q1 R^{-T}: Px = -Du^+ Dx, p = -Du^+ g.
-  ws.rhs.resize(m, nx + 1);
-  ws.rhs.leftCols(nx) = -g.dfdx;
-  ws.rhs.col(nx) = -g.f;
-  ws.Rfactor.triangularView<Eigen::Upper>().transpose().solveInPlace(ws.rhs);
-  out.Px.noalias() = ws.Q.leftCols(m) * ws.rhs.leftCols(nx);
-  out.p.noalias() = ws.Q.leftCols(m) * ws.rhs.col(nx);
-  out.rank = m;
+  // Q = H_0 H_1 ... H_{m-1}: reflectors applied to the identity in reverse order.
+  out.basis.setIdentity(nu, nu);
+  for (int j = m - 1; j >= 0; --j) {
+    const int rows = nu - j;
+    out.basis.bottomRightCorner(rows, rows)
+        .applyHouseholderOnTheLeft(ws.DuT.col(j).tail(rows - 1), ws.householder[j], ws.work.data());
+  }
+  out.Pu = out.basis.rightCols(nu - m);
+  // Du = R' Q1': Du du = -g - Dx dx  <=>  Q1' du = Y dx + y with R' Y = -Dx, R' y = -g.
+  const auto Rt = ws.DuT.topRows(m).triangularView<Eigen::Upper>().transpose();
+  out.Y = -g.dfdx;
+  Rt.solveInPlace(out.Y);
+  out.y = -g.f;
+  Rt.solveInPlace(out.y);
+  out.Px.resize(nu, nx);
+  kernels::gemm(1.0, out.basis.leftCols(m), out.Y, out.Px, true);
+  out.p.noalias() = out.basis.leftCols(m) * out.y;
   return true;
+}
+
+scalar_t projectQuadraticCost(const ScalarFunctionQuadraticApproximation& c,
+                              const EqualityProjection& P, matrix_t& Q, matrix_t& R, matrix_t& S,
+                              vector_t& q, vector_t& r) {
+  // In w = Q'du = [w1; v], w1 = Y dx + y (see EqualityProjection): with Rb = Q'RQ, Sb = Q'S,
+  // rb = Q'r partitioned by (w1, v):
+  //   R~ = Rb22,  S~ = Sb2 + Rb21 Y,  Q~ = Q + Y'Sb1 + Sb1'Y + Y'Rb11 Y,
+  //   r~ = rb2 + Rb21 y,  q~ = q + Y'(rb1 + Rb11 y) + Sb1'y,  f~ = f + y'(rb1 + 1/2 Rb11 y).
+  const int m = P.rank;
+  const int nu = static_cast<int>(P.basis.rows());
+  const int nv = nu - m;
+  const int nx = static_cast<int>(c.dfdx.size());
+  EqualityProjection::Scratch& s = P.scratch;
+  s.basisT.resize(nu, nu);
+  kernels::transpose(P.basis, s.basisT);
+  s.RQ.resize(nu, nu);
+  kernels::gemm(1.0, c.dfduu, P.basis, s.RQ, true);
+  s.Rbar.resize(nu, nu);
+  kernels::gemm(1.0, s.basisT, s.RQ, s.Rbar, true);
+  s.Sbar.resize(nu, nx);
+  kernels::gemm(1.0, s.basisT, c.dfdux, s.Sbar, true);
+  s.rbar.noalias() = s.basisT * c.dfdu;
+  const auto Rb11 = s.Rbar.topLeftCorner(m, m);
+  const auto Rb21 = s.Rbar.bottomLeftCorner(nv, m);
+  s.Rbar11y.noalias() = Rb11 * P.y;
+  const scalar_t f = c.f + P.y.dot(s.rbar.head(m)) + 0.5 * P.y.dot(s.Rbar11y);
+  s.Rbar11y += s.rbar.head(m);  // rb1 + Rb11 y
+  q = c.dfdx;
+  q.noalias() += P.Y.transpose() * s.Rbar11y;
+  q.noalias() += s.Sbar.topRows(m).transpose() * P.y;
+  r = s.rbar.tail(nv);
+  r.noalias() += Rb21 * P.y;
+  R = s.Rbar.bottomRightCorner(nv, nv);
+  S = s.Sbar.bottomRows(nv);
+  kernels::gemm(1.0, Rb21, P.Y, S, false);
+  // Q~ = Q + T + T' with T = Y'M, M = Sb1 + 1/2 Rb11 Y.
+  s.M = s.Sbar.topRows(m);
+  kernels::gemm(0.5, Rb11, P.Y, s.M, false);
+  s.Yt.resize(nx, m);
+  kernels::transpose(P.Y, s.Yt);
+  s.YtM.resize(nx, nx);
+  kernels::gemm(1.0, s.Yt, s.M, s.YtM, true);
+  Q = c.dfdxx + s.YtM + s.YtM.transpose();
+  return f;
 }
 
 void projectQuadraticCost(const ScalarFunctionQuadraticApproximation& c,
                           const EqualityProjection& P, ScalarFunctionQuadraticApproximation& out) {
-  thread_local matrix_t QuuPu, QuuPx;
-  thread_local vector_t Quup;
-  QuuPu.noalias() = c.dfduu * P.Pu;
-  QuuPx.noalias() = c.dfduu * P.Px;
-  Quup.noalias() = c.dfduu * P.p;
-  out.f = c.f + c.dfdu.dot(P.p) + 0.5 * P.p.dot(Quup);
-  // Gradient w.r.t. dv and dx.
-  out.dfdu.noalias() = P.Pu.transpose() * (c.dfdu + Quup);
-  out.dfdx = c.dfdx;
-  out.dfdx.noalias() += P.Px.transpose() * (c.dfdu + Quup);
-  out.dfdx.noalias() += c.dfdux.transpose() * P.p;
-  // Hessian blocks.
-  out.dfduu.noalias() = P.Pu.transpose() * QuuPu;
-  out.dfdux.noalias() = P.Pu.transpose() * (c.dfdux + QuuPx);
-  out.dfdxx = c.dfdxx;
-  out.dfdxx.noalias() += P.Px.transpose() * c.dfdux;
-  out.dfdxx.noalias() += c.dfdux.transpose() * P.Px;
-  out.dfdxx.noalias() += P.Px.transpose() * QuuPx;
+  out.f = projectQuadraticCost(c, P, out.dfdxx, out.dfduu, out.dfdux, out.dfdx, out.dfdu);
+}
+
+void projectLinearDynamics(const VectorFunctionLinearApproximation& d, const EqualityProjection& P,
+                           matrix_t& A, matrix_t& B, vector_t& b) {
+  // B du = (B Q) w = (B Q1)(Y dx + y) + (B Q2) v.
+  const int m = P.rank;
+  const int nu = static_cast<int>(P.basis.rows());
+  EqualityProjection::Scratch& s = P.scratch;
+  s.BQ.resize(d.dfdu.rows(), nu);
+  kernels::gemm(1.0, d.dfdu, P.basis, s.BQ, true);
+  A = d.dfdx;
+  kernels::gemm(1.0, s.BQ.leftCols(m), P.Y, A, false);
+  B = s.BQ.rightCols(nu - m);
+  b = d.f;
+  b.noalias() += s.BQ.leftCols(m) * P.y;
 }
 
 void projectLinearDynamics(const VectorFunctionLinearApproximation& d, const EqualityProjection& P,
                            VectorFunctionLinearApproximation& out) {
-  out.f = d.f;
-  out.f.noalias() += d.dfdu * P.p;
-  out.dfdx = d.dfdx;
-  out.dfdx.noalias() += d.dfdu * P.Px;
-  out.dfdu.noalias() = d.dfdu * P.Pu;
+  projectLinearDynamics(d, P, out.dfdx, out.dfdu, out.f);
 }
 
 }  // namespace ocs2

@@ -30,6 +30,8 @@ void InteriorPointSolver::resize(const OcpQpDims& dims, InteriorPointSettings se
   for (auto* v : {&w_, &ds_, &dz_, &dsAff_, &dzAff_, &y_, &rc_, &rp_}) {
     v->resize(N + 1);
   }
+  wCu_.resize(N + 1);
+  wCx_.resize(N + 1);
   rdx_.resize(N + 1);
   rdu_.resize(N + 1);
   rb_.resize(N + 1);
@@ -41,6 +43,8 @@ void InteriorPointSolver::resize(const OcpQpDims& dims, InteriorPointSettings se
     for (auto* v : {&w_, &ds_, &dz_, &dsAff_, &dzAff_, &y_, &rc_, &rp_}) {
       (*v)[k].setZero(dims.nc[k]);
     }
+    wCu_[k].setZero(dims.nc[k], dims.nu[k]);
+    wCx_[k].setZero(dims.nc[k], dims.nx[k]);
     rdx_[k].setZero(dims.nx[k]);
     rdu_[k].setZero(dims.nu[k]);
     rb_[k].setZero(k < dims.horizon() ? dims.nx[k + 1] : 0);
@@ -71,11 +75,13 @@ void InteriorPointSolver::buildNewtonSystem(const OcpQp& qp, const OcpQpSolution
         nt.R(j, j) += w_[k][i] * a * a;
       }
     } else {
-      nt.R.noalias() += st.Cu.transpose() * w_[k].asDiagonal() * st.Cu;
+      wCu_[k].noalias() = w_[k].asDiagonal() * st.Cu;  // preallocated: no product temporary
+      nt.R.noalias() += st.Cu.transpose() * wCu_[k];
     }
     if (hasStateRows_[k]) {
-      nt.Q.noalias() += st.Cx.transpose() * w_[k].asDiagonal() * st.Cx;
-      nt.S.noalias() += st.Cu.transpose() * w_[k].asDiagonal() * st.Cx;
+      wCx_[k].noalias() = w_[k].asDiagonal() * st.Cx;
+      nt.Q.noalias() += st.Cx.transpose() * wCx_[k];
+      nt.S.noalias() += st.Cu.transpose() * wCx_[k];
     }
   }
 }
@@ -176,18 +182,20 @@ QpStatus InteriorPointSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {
       return status;
     }
     buildNewtonSystem(qp, sol);
-    status = riccati_.factorize(newton_);
-    if (!status.success) {
-      status.iterations = iter;
-      return status;
-    }
-    // Predictor (affine scaling): rc = s z.
+    // Predictor (affine scaling): rc = s z. Its right-hand side is known before the
+    // factorization, so one sweep factorizes and back-substitutes it (RiccatiSolver::solve).
     for (int k = 0; k <= N; ++k) {
       if (dims_.nc[k] == 0)
         continue;
       rc_[k] = sol.s[k].cwiseProduct(sol.z[k]);
     }
-    solveNewtonStep(qp, sol);
+    setupNewtonRhs(qp, sol);
+    status = riccati_.solve(newton_, trial_);
+    if (!status.success) {
+      status.iterations = iter;
+      return status;
+    }
+    finishNewtonStep(qp, sol);
     const scalar_t alphaAff = std::min(1.0, maxStep(sol));
     scalar_t muAff = 0.0;
     for (int k = 0; k <= N; ++k) {
@@ -291,9 +299,9 @@ scalar_t InteriorPointSolver::computeResiduals(const OcpQp& qp, const OcpQpSolut
   return res;
 }
 
-void InteriorPointSolver::solveNewtonStep(const OcpQp& qp, const OcpQpSolution& sol) {
+void InteriorPointSolver::setupNewtonRhs(const OcpQp& qp, const OcpQpSolution& sol) {
   // Step form: Hessian H + C'WC, gradient rd + C'(W rp + rc/s), dynamics offsets rb,
-  // initial step x0 - x_0. Then ds = C dw + rp, dz = -(rc + z ds)/s.
+  // initial step x0 - x_0.
   const int N = dims_.horizon();
   newton_.x0 = qp.x0 - sol.x[0];
   for (int k = 0; k <= N; ++k) {
@@ -320,7 +328,11 @@ void InteriorPointSolver::solveNewtonStep(const OcpQp& qp, const OcpQpSolution& 
       nt.q.noalias() += st.Cx.transpose() * y_[k];
     }
   }
-  riccati_.backSubstitute(newton_, trial_);
+}
+
+void InteriorPointSolver::finishNewtonStep(const OcpQp& qp, const OcpQpSolution& sol) {
+  // ds = C dw + rp, dz = -(rc + z ds)/s.
+  const int N = dims_.horizon();
   for (int k = 0; k <= N; ++k) {
     if (dims_.nc[k] == 0) {
       continue;
@@ -333,6 +345,12 @@ void InteriorPointSolver::solveNewtonStep(const OcpQp& qp, const OcpQpSolution& 
     }
     dz_[k] = -(rc_[k] + sol.z[k].cwiseProduct(ds_[k])).cwiseQuotient(sol.s[k]);
   }
+}
+
+void InteriorPointSolver::solveNewtonStep(const OcpQp& qp, const OcpQpSolution& sol) {
+  setupNewtonRhs(qp, sol);
+  riccati_.backSubstitute(newton_, trial_);
+  finishNewtonStep(qp, sol);
 }
 
 scalar_t InteriorPointSolver::maxStep(const OcpQpSolution& cur) const {

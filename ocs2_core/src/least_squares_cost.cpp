@@ -2,7 +2,17 @@
 
 #include <stdexcept>
 
+#include "ocs2_core/core/thread_scratch.h"
+
 namespace ocs2 {
+
+namespace {
+struct LeastSquaresScratch {
+  VectorFunctionLinearApproximation lin;
+  vector_t Weps;
+  matrix_t WJx, WJu;
+};
+}  // namespace
 
 LeastSquaresCost::LeastSquaresCost(std::shared_ptr<const LeastSquaresResidual> residual, matrix_t W)
     : residual_(std::move(residual)), W_(std::move(W)) {
@@ -16,7 +26,8 @@ LeastSquaresCost::LeastSquaresCost(std::shared_ptr<const LeastSquaresResidual> r
 
 scalar_t LeastSquaresCost::value(const StageInfo& info, const vector_t& x,
                                  const vector_t& u) const {
-  thread_local vector_t eps;
+  vector_t& eps =
+      threadScratch<vector_t, LeastSquaresScratch>(this);  // per term: residual sizes differ
   residual_->residual(info, x, u, eps);
   return 0.5 * eps.dot(W_ * eps);
 }
@@ -24,9 +35,11 @@ scalar_t LeastSquaresCost::value(const StageInfo& info, const vector_t& x,
 void LeastSquaresCost::addQuadraticApproximation(const StageInfo& info, const vector_t& x,
                                                  const vector_t& u,
                                                  ScalarFunctionQuadraticApproximation& acc) const {
-  thread_local VectorFunctionLinearApproximation lin;
-  thread_local vector_t Weps;
-  thread_local matrix_t WJx, WJu;
+  LeastSquaresScratch& s = threadScratch<LeastSquaresScratch, LeastSquaresScratch>(this);
+  VectorFunctionLinearApproximation& lin = s.lin;
+  vector_t& Weps = s.Weps;
+  matrix_t& WJx = s.WJx;
+  matrix_t& WJu = s.WJu;
   residual_->residualLinearization(info, x, u, lin);
   Weps.noalias() = W_ * lin.f;
   WJx.noalias() = W_ * lin.dfdx;

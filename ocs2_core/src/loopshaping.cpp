@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "ocs2_core/core/thread_scratch.h"
+
 namespace ocs2 {
 
 std::complex<scalar_t> ShapingFilter::response(scalar_t omega) const {
@@ -101,18 +103,28 @@ class LoopshapingDynamics : public SystemDynamics {
     dyn_->flowMapLinearization(info, x, u, lin);
     const int nx = aug_.nx;
     const int nu = aug_.nu;
-    aug_.mapLinearization(lin, out);  // first nx rows
-    out.f.conservativeResize(nx + nu);
-    out.dfdx.conservativeResize(nx + nu, nx + nu);
-    out.dfdu.conservativeResize(nx + nu, nu);
+    // Sized once (no resize between the original and the augmented shape: no allocation).
+    out.f.resize(nx + nu);
+    out.dfdx.resize(nx + nu, nx + nu);
+    out.dfdu.resize(nx + nu, nu);
+    out.f.head(nx) = lin.f;
+    out.dfdx.topLeftCorner(nx, nx) = lin.dfdx;
+    if (aug_.pattern == LoopshapingPattern::Inverse) {
+      out.dfdx.topRightCorner(nx, nu) = lin.dfdu * aug_.filter.C.asDiagonal();
+      out.dfdu.topRows(nx) = lin.dfdu * aug_.filter.D.asDiagonal();
+    } else {
+      out.dfdx.topRightCorner(nx, nu).setZero();
+      out.dfdu.topRows(nx) = lin.dfdu;
+    }
     out.f.tail(nu) = aug_.filter.A.cwiseProduct(X.tail(nu)) + aug_.filter.B.cwiseProduct(V);
     out.dfdx.bottomRows(nu).setZero();
     out.dfdx.bottomRightCorner(nu, nu) = aug_.filter.A.asDiagonal();
     out.dfdu.bottomRows(nu) = aug_.filter.B.asDiagonal();
   }
   void jumpMap(scalar_t t, int pre, int post, const vector_t& X, vector_t& XPost) const override {
-    thread_local vector_t xPost;
-    dyn_->jumpMap(t, pre, post, X.head(aug_.nx), xPost);
+    thread_local vector_t x, xPost;
+    x = X.head(aug_.nx);
+    dyn_->jumpMap(t, pre, post, x, xPost);
     XPost.resize(X.size());
     XPost.head(aug_.nx) = xPost;
     XPost.tail(aug_.nu) = X.tail(aug_.nu);  // the filter state is continuous
@@ -120,7 +132,9 @@ class LoopshapingDynamics : public SystemDynamics {
   void jumpMapLinearization(scalar_t t, int pre, int post, const vector_t& X,
                             VectorFunctionLinearApproximation& out) const override {
     thread_local VectorFunctionLinearApproximation lin;
-    dyn_->jumpMapLinearization(t, pre, post, X.head(aug_.nx), lin);
+    thread_local vector_t x;
+    x = X.head(aug_.nx);
+    dyn_->jumpMapLinearization(t, pre, post, x, lin);
     const int n = static_cast<int>(X.size());
     out.f.resize(n);
     out.f.head(aug_.nx) = lin.f;
@@ -229,13 +243,17 @@ class LoopshapingTerminalCost : public TerminalCost {
   LoopshapingTerminalCost(std::shared_ptr<const TerminalCost> c, int nx, int nu)
       : cost_(std::move(c)), nx_(nx), nu_(nu) {}
   scalar_t value(const StageInfo& info, const vector_t& X) const override {
-    return cost_->value(info, X.head(nx_));
+    thread_local vector_t x;  // a plain vector: X.head() would bind to a temporary (allocation)
+    x = X.head(nx_);
+    return cost_->value(info, x);
   }
   void addQuadraticApproximation(const StageInfo& info, const vector_t& X,
                                  ScalarFunctionQuadraticApproximation& acc) const override {
     thread_local ScalarFunctionQuadraticApproximation q;
+    thread_local vector_t x;
+    x = X.head(nx_);
     q.setZero(nx_, 0);
-    cost_->addQuadraticApproximation(info, X.head(nx_), q);
+    cost_->addQuadraticApproximation(info, x, q);
     acc.f += q.f;
     acc.dfdx.head(nx_) += q.dfdx;
     acc.dfdxx.topLeftCorner(nx_, nx_) += q.dfdxx;
@@ -260,8 +278,11 @@ class LoopshapingConstraint : public StateInputConstraint {
   }
   void linearization(const StageInfo& info, const vector_t& X, const vector_t& V,
                      VectorFunctionLinearApproximation& out) const override {
-    thread_local vector_t x, u;
-    thread_local VectorFunctionLinearApproximation lin;
+    thread_local vector_t x, u;  // same sizes for every wrapped term
+    // Per term and row count: constraint sizes differ between terms and modes.
+    VectorFunctionLinearApproximation& lin =
+        threadScratch<VectorFunctionLinearApproximation, LoopshapingConstraint>(
+            this, c_->numConstraints(info));
     aug_.original(X, V, x, u);
     c_->linearization(info, x, u, lin);
     aug_.mapLinearization(lin, out);

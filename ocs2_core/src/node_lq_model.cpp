@@ -1,5 +1,7 @@
 #include "ocs2_core/qp/node_lq_model.h"
 
+#include "kernels/eigen_kernels.h"
+
 namespace ocs2 {
 
 void assembleQpStage(NodeLqModel& node, bool isTerminal, OcpQpStage& stage) {
@@ -16,35 +18,56 @@ void assembleQpStage(NodeLqModel& node, bool isTerminal, OcpQpStage& stage) {
     return;
   }
   const bool projected = node.equalities.f.size() > 0;
-  const ScalarFunctionQuadraticApproximation* cost = &node.cost;
-  const VectorFunctionLinearApproximation* dyn = &node.dynamics;
   if (projected) {
-    projectQuadraticCost(node.cost, node.projection, node.projectedCost);
-    projectLinearDynamics(node.dynamics, node.projection, node.projectedDynamics);
-    cost = &node.projectedCost;
-    dyn = &node.projectedDynamics;
+    // Written straight into the stage: no projected copy of the node in between.
+    const EqualityProjection& P = node.projection;
+    projectQuadraticCost(node.cost, P, stage.Q, stage.R, stage.S, stage.q, stage.r);
+    projectLinearDynamics(node.dynamics, P, stage.A, stage.B, stage.b);
+  } else {
+    stage.Q = node.cost.dfdxx;
+    stage.R = node.cost.dfduu;
+    stage.S = node.cost.dfdux;
+    stage.q = node.cost.dfdx;
+    stage.r = node.cost.dfdu;
+    stage.A = node.dynamics.dfdx;
+    stage.B = node.dynamics.dfdu;
+    stage.b = node.dynamics.f;
   }
-  stage.Q = cost->dfdxx;
-  stage.R = cost->dfduu;
-  stage.S = cost->dfdux;
-  stage.q = cost->dfdx;
-  stage.r = cost->dfdu;
-  stage.A = dyn->dfdx;
-  stage.B = dyn->dfdu;
-  stage.b = dyn->f;
   const auto& ineq = node.inequalities;
   if (projected && ineq.f.size() > 0) {
+    // Cu du = (Cu Q1)(Y dx + y) + (Cu Q2) v.
     const EqualityProjection& P = node.projection;
+    const int m = P.rank;
+    matrix_t& CuQ = P.scratch.CuQ;
+    CuQ.noalias() = ineq.dfdu * P.basis;
     stage.c = ineq.f;
-    stage.c.noalias() += ineq.dfdu * P.p;
+    stage.c.noalias() += CuQ.leftCols(m) * P.y;
     stage.Cx = ineq.dfdx;
-    stage.Cx.noalias() += ineq.dfdu * P.Px;
-    stage.Cu.noalias() = ineq.dfdu * P.Pu;
+    stage.Cx.noalias() += CuQ.leftCols(m) * P.Y;
+    stage.Cu = CuQ.rightCols(CuQ.cols() - m);
   } else {
     stage.c = ineq.f;
     stage.Cx = ineq.dfdx;
     stage.Cu = ineq.dfdu;
   }
+}
+
+void nodeModelFromStage(const OcpQpStage& st, NodeLqModel& node) {
+  const int nx = static_cast<int>(st.Q.rows());
+  const int nu = static_cast<int>(st.R.rows());
+  node.cost.setZero(nx, nu);
+  node.cost.dfdxx = st.Q;
+  node.cost.dfduu = st.R;
+  node.cost.dfdux = st.S;
+  node.cost.dfdx = st.q;
+  node.cost.dfdu = st.r;
+  node.dynamics.f = st.b;
+  node.dynamics.dfdx = st.A;
+  node.dynamics.dfdu = st.B;
+  node.inequalities.f = st.c;
+  node.inequalities.dfdx = st.Cx;
+  node.inequalities.dfdu = st.Cu;
+  node.equalities.setZero(0, nx, nu);
 }
 
 void expandProjectedInput(const NodeLqModel& node, const vector_t& dx, const vector_t& dv,
@@ -65,7 +88,7 @@ void expandProjectedGain(const NodeLqModel& node, const matrix_t& projectedGain,
     return;
   }
   gain = node.projection.Px;
-  gain.noalias() += node.projection.Pu * projectedGain;
+  kernels::gemm(1.0, node.projection.Pu, projectedGain, gain, false);
 }
 
 }  // namespace ocs2

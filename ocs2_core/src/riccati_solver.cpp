@@ -9,6 +9,10 @@
 namespace ocs2 {
 
 namespace {
+int ld(const matrix_t& m) {
+  return static_cast<int>(m.outerStride());
+}
+
 /// In-place lower Cholesky of a square block; false if not (numerically) positive definite.
 template <typename Block>
 bool choleskyInPlace(Block&& block) {
@@ -71,11 +75,17 @@ void RiccatiSolver::resize(const OcpQpDims& dims) {
 }
 
 QpStatus RiccatiSolver::solve(const OcpQp& qp, OcpQpSolution& solution) {
-  QpStatus status = factorize(qp);
+  // One backward sweep for the matrices and the vectors (each stage's data is read once while it
+  // is in cache), then one forward sweep for x, u and the costates.
+  QpStatus status = factorize(qp, true);
   if (status.success) {
-    backSubstitute(qp, solution);
+    forwardPass(qp, solution);
   }
   return status;
+}
+
+QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
+  return factorize(qp, false);
 }
 
 void RiccatiSolver::fillStageCost(const OcpQpStage& stage, int k) {
@@ -132,10 +142,13 @@ bool RiccatiSolver::factorizeStageClassical(const OcpQp& qp, int k) {
   return true;
 }
 
-QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
+QpStatus RiccatiSolver::factorize(const OcpQp& qp, bool withVectors) {
   const int N = dims_.horizon();
   QpStatus status;
   std::fill(kValid_.begin(), kValid_.end(), 0);
+  if (withVectors) {
+    p_[N] = qp.stages[N].q;
+  }
   // Terminal stage: P_N = Q_N.
   P_[N] = qp.stages[N].Q;
   pExplicit_[N] = 1;
@@ -150,6 +163,7 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
     const int nxu = nu + nx;
     matrix_t& H = H_[k];
     bool ok = false;
+    bool haveBAt = false;
     if (sqrtValid_[k + 1]) {
       // Square-root step: N = [B A]' L_{k+1}, H = cost + N N', one Cholesky of H gives
       // Lu, Lxu and L_k (the trailing block is chol(P_k)).
@@ -161,6 +175,7 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
       }
       kernels::transposeCopy(nxNext, nx, stage.A.data(), static_cast<int>(stage.A.outerStride()),
                              BAt.data() + nu, ldBAt);
+      haveBAt = true;
       auto Nm = N_.topLeftCorner(nxu, nxNext);
       const Eigen::Ref<const matrix_t> Lnext = lowerFactor(k + 1);
       kernels::gemmNN(nxu, nxNext, nxNext, 1.0, BAt.data(), static_cast<int>(BAt_.outerStride()),
@@ -192,8 +207,54 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
           "Riccati: input Hessian R + B'PB is not positive definite at stage " + std::to_string(k);
       return status;
     }
+    if (withVectors) {
+      backwardVectorStep(stage, k, haveBAt);
+    }
   }
   return status;
+}
+
+void RiccatiSolver::backwardVectorStep(const OcpQpStage& stage, int k, bool haveBAt) {
+  // Matrix-vector work on raw storage with the native kernels (the vector sweeps are bound by
+  // reading A, B and the factors; the kernels read each once at the host's vector width).
+  const int nx = dims_.nx[k];
+  const int nu = dims_.nu[k];
+  const int nxNext = dims_.nx[k + 1];
+  // t = P_{k+1} b_k + p_{k+1}
+  double* t = t_.data();
+  if (pExplicit_[k + 1]) {
+    const matrix_t& P = P_[k + 1];
+    kernels::gemvN(nxNext, nxNext, 1.0, P.data(), ld(P), stage.b.data(), t, true);
+  } else {
+    const Eigen::Ref<const matrix_t> L = lowerFactor(k + 1);
+    const int ldL = static_cast<int>(L.outerStride());
+    kernels::trmvLowerT(nxNext, L.data(), ldL, stage.b.data(), v_.data(), true);
+    kernels::trmvLowerN(nxNext, L.data(), ldL, v_.data(), t, true);
+  }
+  t_.head(nxNext) += p_[k + 1];
+  // [gu; gx] = [r; q] + [B A]' t
+  double* g = gu_.data();
+  gu_.head(nu) = stage.r;
+  gu_.segment(nu, nx) = stage.q;
+  if (haveBAt) {
+    // Still in cache from the factorization.
+    kernels::gemvN(nu + nx, nxNext, 1.0, BAt_.data(), ld(BAt_), t, g, false);
+  } else {
+    kernels::gemvT(nxNext, nu, 1.0, stage.B.data(), ld(stage.B), t, g, false);
+    kernels::gemvT(nxNext, nx, 1.0, stage.A.data(), ld(stage.A), t, g + nu, false);
+  }
+  // l = Lu^{-1} gu, p_k = gx - Lxu l, k_k = -Lu^{-T} l
+  const matrix_t& H = H_[k];
+  const int ldH = ld(H);
+  double* l = l_.data();
+  for (int i = 0; i < nu; ++i) {
+    l[i] = g[i];
+  }
+  kernels::trsvLowerN(nu, H.data(), ldH, l);
+  p_[k] = gu_.segment(nu, nx);
+  kernels::gemvN(nx, nu, -1.0, H.data() + nu, ldH, l, p_[k].data(), false);
+  kff_[k] = -l_.head(nu);
+  kernels::trsvLowerT(nu, H.data(), ldH, kff_[k].data());
 }
 
 const matrix_t& RiccatiSolver::gain(int k) const {
@@ -225,63 +286,48 @@ void RiccatiSolver::backSubstitute(const OcpQp& qp, OcpQpSolution& solution) {
   const int N = dims_.horizon();
   p_[N] = qp.stages[N].q;
   for (int k = N - 1; k >= 0; --k) {
-    const OcpQpStage& stage = qp.stages[k];
-    const int nx = dims_.nx[k];
-    const int nu = dims_.nu[k];
-    const int nxNext = dims_.nx[k + 1];
-    // t = P_{k+1} b_k + p_{k+1}
-    auto t = t_.head(nxNext);
-    if (pExplicit_[k + 1]) {
-      t.noalias() = P_[k + 1] * stage.b;
-    } else {
-      auto v = v_.head(nxNext);
-      const Eigen::Ref<const matrix_t> L = lowerFactor(k + 1);
-      v.noalias() = L.triangularView<Eigen::Lower>().transpose() * stage.b;
-      t.noalias() = L.triangularView<Eigen::Lower>() * v;
-    }
-    t += p_[k + 1];
-    auto gu = gu_.head(nu);
-    auto gx = gx_.head(nx);
-    gu = stage.r;
-    gu.noalias() += stage.B.transpose() * t;
-    gx = stage.q;
-    gx.noalias() += stage.A.transpose() * t;
-    const matrix_t& H = H_[k];
-    const auto Lu = H.topLeftCorner(nu, nu).triangularView<Eigen::Lower>();
-    auto l = l_.head(nu);
-    l = gu;
-    Lu.solveInPlace(l);
-    p_[k] = gx;
-    p_[k].noalias() -= H.bottomLeftCorner(nx, nu) * l;
-    kff_[k] = -l;
-    Lu.transpose().solveInPlace(kff_[k]);
+    backwardVectorStep(qp.stages[k], k, false);
   }
-  // Forward pass.
+  forwardPass(qp, solution);
+}
+
+void RiccatiSolver::forwardPass(const OcpQp& qp, OcpQpSolution& solution) {
+  const int N = dims_.horizon();
   solution.x[0] = qp.x0;
   for (int k = 0; k < N; ++k) {
     const OcpQpStage& stage = qp.stages[k];
     // u = k_k + K_k x = k_k - Lu^{-T} (Lxu' x): no need to form K.
     const int nu = dims_.nu[k];
     const int nx = dims_.nx[k];
-    auto l = l_.head(nu);
-    l.noalias() = H_[k].bottomLeftCorner(nx, nu).transpose() * solution.x[k];
-    H_[k].topLeftCorner(nu, nu).triangularView<Eigen::Lower>().transpose().solveInPlace(l);
-    solution.u[k] = kff_[k] - l;
-    solution.x[k + 1] = stage.b;
-    solution.x[k + 1].noalias() += stage.A * solution.x[k];
-    solution.x[k + 1].noalias() += stage.B * solution.u[k];
+    const int nxNext = dims_.nx[k + 1];
+    const matrix_t& H = H_[k];
+    const int ldH = ld(H);
+    const double* x = solution.x[k].data();
+    double* l = l_.data();
+    kernels::gemvT(nx, nu, 1.0, H.data() + nu, ldH, x, l, true);
+    kernels::trsvLowerT(nu, H.data(), ldH, l);
+    solution.u[k] = kff_[k] - l_.head(nu);
+    costate(k, solution.x[k], solution.lambda[k]);  // L_k is the trailing block of H_k: in cache
+    vector_t& xNext = solution.x[k + 1];
+    xNext = stage.b;
+    kernels::gemvN(nxNext, nx, 1.0, stage.A.data(), ld(stage.A), x, xNext.data(), false);
+    kernels::gemvN(nxNext, nu, 1.0, stage.B.data(), ld(stage.B), solution.u[k].data(), xNext.data(),
+                   false);
   }
-  for (int k = 0; k <= N; ++k) {
-    solution.lambda[k] = p_[k];
-    if (pExplicit_[k]) {
-      solution.lambda[k].noalias() += P_[k] * solution.x[k];
-    } else {
-      const int nx = dims_.nx[k];
-      auto v = v_.head(nx);
-      const Eigen::Ref<const matrix_t> L = lowerFactor(k);
-      v.noalias() = L.triangularView<Eigen::Lower>().transpose() * solution.x[k];
-      solution.lambda[k].noalias() += L.triangularView<Eigen::Lower>() * v;
-    }
+  costate(N, solution.x[N], solution.lambda[N]);
+}
+
+void RiccatiSolver::costate(int k, const vector_t& x, vector_t& lambda) const {
+  // lambda_k = p_k + P_k x_k
+  const int nx = dims_.nx[k];
+  lambda = p_[k];
+  if (pExplicit_[k]) {
+    kernels::gemvN(nx, nx, 1.0, P_[k].data(), ld(P_[k]), x.data(), lambda.data(), false);
+  } else {
+    const Eigen::Ref<const matrix_t> L = lowerFactor(k);
+    const int ldL = static_cast<int>(L.outerStride());
+    kernels::trmvLowerT(nx, L.data(), ldL, x.data(), v_.data(), true);
+    kernels::trmvLowerN(nx, L.data(), ldL, v_.data(), lambda.data(), false);
   }
 }
 

@@ -5,8 +5,19 @@
 #include <string>
 
 #include "ocs2_core/constraint/relaxed_barrier.h"
+#include "ocs2_core/core/thread_scratch.h"
 
 namespace ocs2 {
+
+namespace {
+struct BarrierTag {};
+/// Temporaries of one barrier term for one row count (per thread: see threadScratch).
+struct BarrierScratch {
+  VectorFunctionLinearApproximation lin;
+  vector_t first, second;
+  matrix_t Wx, Wu;
+};
+}  // namespace
 
 RelaxedBarrierCost::RelaxedBarrierCost(std::shared_ptr<const StateInputConstraint> constraint,
                                        vector_t mu, vector_t delta)
@@ -33,7 +44,7 @@ void RelaxedBarrierCost::checkSize(int n) const {
 
 scalar_t RelaxedBarrierCost::value(const StageInfo& info, const vector_t& x,
                                    const vector_t& u) const {
-  thread_local vector_t h;
+  vector_t& h = threadScratch<vector_t, BarrierTag>(this, constraint_->numConstraints(info));
   constraint_->value(info, x, u, h);
   checkSize(static_cast<int>(h.size()));
   scalar_t sum = 0.0;
@@ -46,9 +57,13 @@ scalar_t RelaxedBarrierCost::value(const StageInfo& info, const vector_t& x,
 void RelaxedBarrierCost::addQuadraticApproximation(
     const StageInfo& info, const vector_t& x, const vector_t& u,
     ScalarFunctionQuadraticApproximation& acc) const {
-  thread_local VectorFunctionLinearApproximation lin;
-  thread_local vector_t first, second;
-  thread_local matrix_t Wx, Wu;
+  BarrierScratch& s =
+      threadScratch<BarrierScratch, BarrierTag>(this, constraint_->numConstraints(info));
+  VectorFunctionLinearApproximation& lin = s.lin;
+  vector_t& first = s.first;
+  vector_t& second = s.second;
+  matrix_t& Wx = s.Wx;
+  matrix_t& Wu = s.Wu;
   constraint_->linearization(info, x, u, lin);
   const int n = static_cast<int>(lin.f.size());
   checkSize(n);
@@ -72,7 +87,7 @@ void RelaxedBarrierCost::addQuadraticApproximation(
 
 scalar_t RelaxedBarrierCost::minimumValue(const StageInfo& info, const vector_t& x,
                                           const vector_t& u) const {
-  thread_local vector_t h;
+  vector_t& h = threadScratch<vector_t, BarrierTag>(this, constraint_->numConstraints(info));
   constraint_->value(info, x, u, h);
   return h.size() > 0 ? h.minCoeff() : std::numeric_limits<scalar_t>::infinity();
 }

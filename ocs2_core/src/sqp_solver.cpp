@@ -1,13 +1,21 @@
 #include "ocs2_core/sqp/sqp_solver.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "ocs2_core/core/thread_scratch.h"
+
+#include "ocs2_core/policy/grid_policy.h"
+
 namespace ocs2 {
 
 namespace {
+/// Scratch of the solver's own per-constraint temporaries (see threadScratch).
+struct SqpScratchTag {};
+
 double elapsedMs(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
@@ -133,7 +141,7 @@ void SqpSolver::resizeForGrid() {
     v->resize(N + 1);
   }
   for (auto* v : {&nodeCost_, &nodeDefectSq_, &nodeEqualitySq_, &nodeDefectMax_, &nodeEqualityMax_,
-                  &nodeMinSoft_}) {
+                  &nodeInequalitySq_, &nodeInequalityMax_, &nodeMinSoft_}) {
     v->assign(N + 1, 0.0);
   }
   nodeFinite_.assign(N + 1, 1);
@@ -161,6 +169,7 @@ void SqpSolver::approximateNode(int k, int worker) {
     node.inequalities.setZero(0, nx, 0);
     nodeCost_[k] = node.cost.f;
     nodeDefectSq_[k] = nodeEqualitySq_[k] = nodeDefectMax_[k] = nodeEqualityMax_[k] = 0.0;
+    nodeInequalitySq_[k] = nodeInequalityMax_[k] = 0.0;
     nodeFinite_[k] =
         std::isfinite(node.cost.f) && node.cost.dfdx.allFinite() && node.cost.dfdxx.allFinite();
     assembleQpStage(node, true, qp_.stages[k]);
@@ -203,10 +212,12 @@ void SqpSolver::approximateNode(int k, int worker) {
         const int m = c->numConstraints(info);
         if (m == 0)
           continue;
-        c->linearization(info, x_[k], u_[k], ws.linearization);
-        out.f.segment(row, m) = ws.linearization.f;
-        out.dfdx.middleRows(row, m) = ws.linearization.dfdx;
-        out.dfdu.middleRows(row, m) = ws.linearization.dfdu;
+        // Per constraint and row count: one shared scratch would reallocate between sizes.
+        auto& lin = threadScratch<VectorFunctionLinearApproximation, SqpScratchTag>(c.get(), m);
+        c->linearization(info, x_[k], u_[k], lin);
+        out.f.segment(row, m) = lin.f;
+        out.dfdx.middleRows(row, m) = lin.dfdx;
+        out.dfdu.middleRows(row, m) = lin.dfdu;
         row += m;
       }
     };
@@ -219,6 +230,8 @@ void SqpSolver::approximateNode(int k, int worker) {
   nodeEqualitySq_[k] = node.equalities.f.squaredNorm();
   nodeEqualityMax_[k] =
       node.equalities.f.size() > 0 ? node.equalities.f.lpNorm<Eigen::Infinity>() : 0.0;
+  nodeInequalitySq_[k] = nodeInequalityMax_[k] = 0.0;
+  addInequalityViolation(k, node.inequalities.f);
   nodeFinite_[k] = allFinite(node) ? 1 : 0;
   if (!nodeFinite_[k]) {
     return;
@@ -243,6 +256,7 @@ void SqpSolver::evaluateNode(int k, int worker, const std::vector<vector_t>& xs,
   StageInfo info{grid_[k].time, grid_[k].mode, targets_};
   nodeMinSoft_[k] = std::numeric_limits<scalar_t>::infinity();
   nodeDefectSq_[k] = nodeEqualitySq_[k] = nodeDefectMax_[k] = nodeEqualityMax_[k] = 0.0;
+  nodeInequalitySq_[k] = nodeInequalityMax_[k] = 0.0;
   scalar_t cost = 0.0;
   if (k == N) {
     for (const auto& term : ocp.terminalCosts) {
@@ -266,17 +280,70 @@ void SqpSolver::evaluateNode(int k, int worker, const std::vector<vector_t>& xs,
     }
     cost *= h;
     for (const auto& c : ocp.equalityConstraints) {
-      if (c->numConstraints(info) == 0)
+      const int m = c->numConstraints(info);
+      if (m == 0)
         continue;
-      c->value(info, xs[k], us[k], ws.vector2);
-      nodeEqualitySq_[k] += ws.vector2.squaredNorm();
-      nodeEqualityMax_[k] = std::max(nodeEqualityMax_[k], ws.vector2.lpNorm<Eigen::Infinity>());
+      vector_t& g = threadScratch<vector_t, SqpScratchTag>(c.get(), m);
+      c->value(info, xs[k], us[k], g);
+      nodeEqualitySq_[k] += g.squaredNorm();
+      nodeEqualityMax_[k] = std::max(nodeEqualityMax_[k], g.lpNorm<Eigen::Infinity>());
+    }
+    for (const auto& c : ocp.hardInequalities) {
+      const int m = c->numConstraints(info);
+      if (m == 0)
+        continue;
+      vector_t& rows = threadScratch<vector_t, SqpScratchTag>(c.get(), m);
+      c->value(info, xs[k], us[k], rows);
+      addInequalityViolation(k, rows);
     }
   }
   ws.vector -= xs[k + 1];
   nodeDefectSq_[k] = ws.vector.squaredNorm();
   nodeDefectMax_[k] = ws.vector.lpNorm<Eigen::Infinity>();
   nodeCost_[k] = cost;
+}
+
+void SqpSolver::addInequalityViolation(int k, const vector_t& c) {
+  for (int i = 0; i < c.size(); ++i) {
+    if (c[i] < 0.0) {
+      nodeInequalitySq_[k] += c[i] * c[i];
+      nodeInequalityMax_[k] = std::max(nodeInequalityMax_[k], -c[i]);
+    }
+  }
+}
+
+scalar_t SqpSolver::dualResidual() {
+  // Lagrangian of the QP: cost + sum lambda_{k+1}'(A dx + B du + b - dx_{k+1}) - z'(C dw + c);
+  // its gradient at dw = 0 is the NLP's (projected) Lagrangian gradient at the current iterate.
+  const int N = static_cast<int>(grid_.size()) - 1;
+  const OcpQpSolution& sol = qpSolution_;
+  scalar_t residual = 0.0;
+  vector_t& gx = scratch_[0].vector;
+  for (int k = 0; k <= N; ++k) {
+    const OcpQpStage& st = qp_.stages[k];
+    gx = st.q - sol.lambda[k];
+    if (k < N) {
+      gx.noalias() += st.A.transpose() * sol.lambda[k + 1];
+      if (st.r.size() > 0) {
+        scalar_t gu = 0.0;
+        for (int i = 0; i < st.r.size(); ++i) {
+          scalar_t v = st.r[i] + st.B.col(i).dot(sol.lambda[k + 1]);
+          if (st.c.size() > 0) {
+            v -= st.Cu.col(i).dot(sol.z[k]);
+          }
+          gu = std::max(gu, std::abs(v));
+        }
+        residual = std::max(residual, gu);
+      }
+    }
+    if (st.c.size() > 0) {
+      gx.noalias() -= st.Cx.transpose() * sol.z[k];
+    }
+    if (gx.size() > 0) {
+      residual = std::max(residual, gx.lpNorm<Eigen::Infinity>());
+    }
+  }
+  return residual;
 }
 
 MeritPoint SqpSolver::sumMerit(const vector_t& initialDefect) const {
@@ -287,31 +354,17 @@ MeritPoint SqpSolver::sumMerit(const vector_t& initialDefect) const {
   for (int k = 0; k <= N; ++k) {
     merit.cost += nodeCost_[k];
     if (k < N) {
-      violationSq += nodeWeight(k) * (nodeDefectSq_[k] + nodeEqualitySq_[k]);
+      violationSq += nodeWeight(k) * (nodeDefectSq_[k] + nodeEqualitySq_[k] + nodeInequalitySq_[k]);
     }
   }
-  // theta = sqrt(sum_k dt_k ||[F_k; G_k]||^2): (6.36) for a grid with varying dt.
+  // theta = sqrt(sum_k dt_k ||[F_k; G_k; min(0, H_k)]||^2): (6.36) for a grid with varying dt,
+  // with the violation of the hard inequalities counted like the equalities.
   merit.theta = std::sqrt(violationSq);
   return merit;
 }
 
 void SqpSolver::buildPolicy() {
-  const int N = static_cast<int>(grid_.size()) - 1;
-  policy_.times.resize(N + 1);
-  policy_.states.resize(N + 1);
-  policy_.inputs.resize(N + 1);
-  policy_.gains.resize(N + 1);
-  int lastRegular = 0;
-  for (int k = 0; k <= N; ++k) {
-    policy_.times[k] = grid_[k].time;
-    policy_.states[k] = x_[k];
-    if (k < N && !grid_[k].preEvent) {
-      lastRegular = k;
-    }
-    // Pre-event and final nodes carry no input: hold the last regular one.
-    policy_.inputs[k] = u_[lastRegular];
-    policy_.gains[k] = fullGains_[lastRegular];
-  }
+  fillPolicyFromGrid(grid_, x_, u_, fullGains_, policy_);
 }
 
 SqpResult SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
@@ -340,6 +393,18 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
   initializeTrajectories(t0, x0, modeSchedule, targets);
   resizeForGrid();
   policy_.modeSchedule = modeSchedule;
+  if (!workersWarm_ && pool_.numThreads() > 1) {
+    // Nodes go to whichever worker is free, so a thread may meet a term (and size its
+    // thread-local scratch) for the first time in any later solve: let every thread evaluate
+    // every node once now, so that later real-time iterations do not allocate.
+    pool_.runOnEachWorker([&](int worker) {
+      for (int k = 0; k <= N; ++k) {
+        approximateNode(k, worker);
+        evaluateNode(k, worker, x_, u_);
+      }
+    });
+  }
+  workersWarm_ = true;
 
   for (int iter = 0; iter < settings_.maxIterations; ++iter) {
     SqpIterationMetrics metrics;
@@ -356,6 +421,8 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
     for (int k = 0; k <= N; ++k) {
       metrics.maxDynamicsViolation = std::max(metrics.maxDynamicsViolation, nodeDefectMax_[k]);
       metrics.maxEqualityViolation = std::max(metrics.maxEqualityViolation, nodeEqualityMax_[k]);
+      metrics.maxInequalityViolation =
+          std::max(metrics.maxInequalityViolation, nodeInequalityMax_[k]);
       metrics.minSoftConstraint = std::min(metrics.minSoftConstraint, nodeMinSoft_[k]);
     }
     metrics.lqMs = elapsedMs(start);
@@ -439,6 +506,11 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
       stepSq += dx_[k].squaredNorm();
     }
     metrics.stepNorm = std::sqrt(stepSq);
+    metrics.primalResidual = std::max({metrics.maxDynamicsViolation, metrics.maxEqualityViolation,
+                                       metrics.maxInequalityViolation});
+    metrics.dualResidual = dualResidual();
+    const bool kktSatisfied = metrics.primalResidual <= settings_.primalTolerance &&
+                              metrics.dualResidual <= settings_.dualTolerance;
     metrics.qpMs = elapsedMs(start);
     result.timing.qpMs += metrics.qpMs;
 
@@ -455,7 +527,9 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
       return sumMerit(trialDefect_);
     };
     LineSearchResult ls;
-    if (metrics.stepNorm < settings_.stepTolerance) {
+    if (metrics.stepNorm < settings_.stepTolerance || kktSatisfied) {
+      // Converged (tiny step, or the iterate already satisfies the KKT conditions): take the
+      // full step without a line search (round-off could make it reject a ~0 step).
       ls.accepted = true;
       ls.alpha = 1.0;
       ls.branch = StepBranch::CostOrConstraint;
@@ -500,7 +574,7 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
         std::abs(ls.merit.cost - current.cost) <=
             settings_.costTolerance * (1.0 + std::abs(current.cost)) &&
         std::max(ls.merit.theta, current.theta) < settings_.lineSearch.thetaMin;
-    if (metrics.stepNorm < settings_.stepTolerance || smallCostChange) {
+    if (metrics.stepNorm < settings_.stepTolerance || smallCostChange || kktSatisfied) {
       result.status = SqpStatus::Converged;
       result.success = true;
       break;

@@ -33,6 +33,7 @@ void ThreadPool::runIndices(int worker) {
 void ThreadPool::workerLoop(int worker) {
   long seen = 0;
   while (true) {
+    const std::function<void(int)>* each = nullptr;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       start_.wait(lock, [&] { return stop_ || generation_ != seen; });
@@ -40,8 +41,14 @@ void ThreadPool::workerLoop(int worker) {
         return;
       }
       seen = generation_;
+      each = eachBody_;
     }
-    runIndices(worker);
+    if (each != nullptr) {
+      std::lock_guard<std::mutex> serial(serialMutex_);
+      (*each)(worker);
+    } else {
+      runIndices(worker);
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (--busyWorkers_ == 0) {
@@ -74,6 +81,23 @@ void ThreadPool::parallelFor(int n, const std::function<void(int, int)>& body) {
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [&] { return busyWorkers_ == 0; });
   body_ = nullptr;
+}
+
+void ThreadPool::runOnEachWorker(const std::function<void(int)>& body) {
+  body(0);
+  if (threads_.empty()) {
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    eachBody_ = &body;
+    busyWorkers_ = static_cast<int>(threads_.size());
+    ++generation_;
+  }
+  start_.notify_all();
+  std::unique_lock<std::mutex> lock(mutex_);
+  done_.wait(lock, [&] { return busyWorkers_ == 0; });
+  eachBody_ = nullptr;
 }
 
 }  // namespace ocs2

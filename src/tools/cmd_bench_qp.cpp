@@ -57,18 +57,7 @@ int runBenchQp(const std::vector<std::string>& args) {
   for (int k = 0; k <= N; ++k) {
     const ocs2::OcpQpStage& st = full.stages[k];
     ocs2::NodeLqModel& node = nodes[k];
-    node.cost.setZero(nx, st.R.rows());
-    node.cost.dfdxx = st.Q;
-    node.cost.dfduu = st.R;
-    node.cost.dfdux = st.S;
-    node.cost.dfdx = st.q;
-    node.cost.dfdu = st.r;
-    node.dynamics.f = st.b;
-    node.dynamics.dfdx = st.A;
-    node.dynamics.dfdu = st.B;
-    node.inequalities.f = st.c;
-    node.inequalities.dfdx = st.Cx;
-    node.inequalities.dfdu = st.Cu;
+    ocs2::nodeModelFromStage(st, node);
     node.equalities.setZero(k < N ? neq : 0, nx, st.R.rows());
     for (int i = 0; i < node.equalities.dfdx.size(); ++i)
       node.equalities.dfdx.data()[i] = U(rng);

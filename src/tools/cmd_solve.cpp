@@ -127,7 +127,8 @@ int runSolve(const std::vector<std::string>& args) {
   pmpc::cli::Stopwatch watch;
   const ocs2::SqpResult result = solver.solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets);
   const double wallMs = watch.elapsedMs();
-  double maxDynamics = 0.0, maxEquality = 0.0, minSoft = 0.0;
+  double maxDynamics = 0.0, maxEquality = 0.0, maxInequality = 0.0, minSoft = 0.0;
+  double primalResidual = 0.0, dualResidual = 0.0;
   int index = 0;
   for (const auto& m : result.metrics) {
     if (parser.getFlag("verbose")) {
@@ -139,6 +140,9 @@ int runSolve(const std::vector<std::string>& args) {
     ++index;
     maxDynamics = m.maxDynamicsViolation;
     maxEquality = m.maxEqualityViolation;
+    maxInequality = m.maxInequalityViolation;
+    primalResidual = m.primalResidual;
+    dualResidual = m.dualResidual;
     minSoft = m.minSoftConstraint;
   }
   nlohmann::json out;
@@ -153,9 +157,12 @@ int runSolve(const std::vector<std::string>& args) {
   // Violations at the last linearization point (the accepted iterate before the final step).
   out["max_dynamics_violation"] = maxDynamics;
   out["max_equality_violation"] = maxEquality;
+  out["max_hard_inequality_violation"] = maxInequality;
+  out["primal_residual"] = primalResidual;
+  out["dual_residual"] = dualResidual;
   out["min_soft_constraint"] = std::isfinite(minSoft) ? minSoft : 0.0;
-  out["max_constraint_violation"] =
-      std::max(maxEquality, std::isfinite(minSoft) ? std::max(0.0, -minSoft) : 0.0);
+  out["max_constraint_violation"] = std::max(
+      {maxEquality, maxInequality, std::isfinite(minSoft) ? std::max(0.0, -minSoft) : 0.0});
   out["wall_ms"] = wallMs;
   out["lq_ms"] = result.timing.lqMs;
   out["qp_ms"] = result.timing.qpMs;

@@ -15,6 +15,8 @@ SqpConfig loadSqpConfig(const std::string& path) {
   c.sqp.maxIterations = root.getInt("max_iterations", Range{1, 10000});
   c.sqp.stepTolerance = root.getDouble("step_tolerance", Range{0.0, 1.0});
   c.sqp.costTolerance = root.getDouble("cost_tolerance", Range{0.0, 1.0});
+  c.sqp.primalTolerance = root.getDouble("primal_tolerance", Range{0.0, 1.0});
+  c.sqp.dualTolerance = root.getDouble("dual_tolerance", Range{0.0, 1.0});
   c.sqp.numThreads = root.getInt("threads", Range{1, 64});
   const auto ls = root.child("line_search");
   c.sqp.lineSearch.alphaMin = ls.getDouble("alpha_min", Range{1e-12, 1.0});

@@ -301,3 +301,51 @@ TEST(Sqp, ValueFunctionExactForLinearQuadratic) {
   const SqpResult r = other.solve(tp.t0, tp.x0 + d, tp.tf, tp.modeSchedule, tp.targets);
   EXPECT_NEAR(r.finalCost - base.finalCost, p0.dot(d) + 0.5 * d.dot(P0 * d), 1e-9);
 }
+
+// KKT stopping: with the step and cost criteria disabled, the SQP on an LQ problem stops once the
+// iterate satisfies the KKT conditions (after the first, exact step), not at the iteration limit.
+TEST(Sqp, StopsOnKktResiduals) {
+  const TextbookProblem tp = makeTextbookProblem("linear_quadratic");
+  SqpSettings settings = settingsFor(tp, 10);
+  settings.stepTolerance = 0.0;
+  settings.costTolerance = 0.0;
+  SqpSolver solver(tp.problem, settings);
+  const SqpResult r = solver.solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.status, SqpStatus::Converged);
+  EXPECT_EQ(r.iterations, 2);
+  EXPECT_GT(r.metrics.front().dualResidual, 1e-3);  // the zero-input start is not stationary
+  EXPECT_LE(r.metrics.back().primalResidual, settings.primalTolerance);
+  EXPECT_LE(r.metrics.back().dualResidual, settings.dualTolerance);
+}
+
+// (6.36) with hard rows: theta of a guess that violates |u| <= 1 counts the violation like the
+// dynamics defects. Reference by hand: constant state x0 and u = 1.5 on the Heun grid, so
+// defect_k = Ad x0 + Bd u - x0 and the row 1 - u >= 0 is violated by 0.5 on every interval.
+TEST(Sqp, ThetaCountsHardInequalityViolation) {
+  const TextbookProblem tp = makeTextbookProblem("input_bounds");
+  SqpSolver solver(tp.problem, settingsFor(tp, 1));
+  Policy guess;
+  guess.times = {tp.t0, tp.tf};
+  guess.states = {tp.x0, tp.x0};
+  guess.inputs = {vector_t::Constant(1, 1.5), vector_t::Constant(1, 1.5)};
+  guess.gains = {matrix_t::Zero(1, 2), matrix_t::Zero(1, 2)};
+  solver.setInitialGuess(guess);
+  const SqpResult r = solver.solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets);
+  ASSERT_FALSE(r.metrics.empty());
+  EXPECT_NEAR(r.metrics.front().maxInequalityViolation, 0.5, 1e-12);
+  matrix_t A = matrix_t::Zero(2, 2), B = matrix_t::Zero(2, 1);
+  A(0, 1) = 1.0;
+  B(1, 0) = 1.0;
+  const auto& grid = solver.grid();
+  double thetaSq = 0.0;
+  for (std::size_t k = 0; k + 1 < grid.size(); ++k) {
+    const double h = grid[k + 1].time - grid[k].time;
+    matrix_t Ad, Bd;
+    heun(A, B, h, Ad, Bd);
+    const vector_t defect = Ad * tp.x0 + Bd * vector_t::Constant(1, 1.5) - tp.x0;
+    thetaSq += h * (defect.squaredNorm() + 0.25);
+  }
+  EXPECT_NEAR(r.metrics.front().theta, std::sqrt(thetaSq), 1e-12);
+  EXPECT_NEAR(r.metrics.front().primalResidual, 0.5, 1e-12);
+}

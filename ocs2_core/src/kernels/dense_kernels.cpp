@@ -122,6 +122,12 @@ void gemmNN(int m, int n, int k, double alpha, const double* A, int lda, const d
   blockLoop(0, m, n, k, alpha, A, lda, B, ldb, 1, C, ldc, lowerB, false, overwrite);
 }
 
+void gemmNT(int m, int n, int k, double alpha, const double* A, int lda, const double* B, int ldb,
+            double* C, int ldc, bool overwrite) {
+  // b(j, p) = B(j, p) = B[j + p*ldb]
+  blockLoop(0, m, n, k, alpha, A, lda, B, 1, ldb, C, ldc, false, false, overwrite);
+}
+
 void syrkLowerNT(int n, int k, double alpha, const double* A, int lda, double* C, int ldc) {
   // b(j, p) = A(j, p) = A[j + p*lda]; only row blocks at or below each column block.
   blockLoop(0, n, n, k, alpha, A, lda, A, 1, lda, C, ldc, false, true, false);
@@ -201,6 +207,102 @@ void transposeCopy(int m, int n, const double* A, int lda, double* B, int ldb) {
         }
       }
     }
+  }
+}
+
+void gemvN(int m, int n, double alpha, const double* A, int lda, const double* x, double* y,
+           bool overwrite) {
+  if (overwrite) {
+    for (int i = 0; i < m; ++i) {
+      y[i] = 0.0;
+    }
+  }
+  // Four columns per sweep over y: a quarter of the loads and stores of y.
+  int j = 0;
+  for (; j + 4 <= n; j += 4) {
+    const double* a0 = A + static_cast<long>(j) * lda;
+    const double* a1 = a0 + lda;
+    const double* a2 = a1 + lda;
+    const double* a3 = a2 + lda;
+    const double x0 = alpha * x[j], x1 = alpha * x[j + 1], x2 = alpha * x[j + 2],
+                 x3 = alpha * x[j + 3];
+    for (int i = 0; i < m; ++i) {
+      y[i] += a0[i] * x0 + a1[i] * x1 + a2[i] * x2 + a3[i] * x3;
+    }
+  }
+  for (; j < n; ++j) {
+    const double* a = A + static_cast<long>(j) * lda;
+    const double xj = alpha * x[j];
+    for (int i = 0; i < m; ++i) {
+      y[i] += a[i] * xj;
+    }
+  }
+}
+
+namespace {
+/// sum_i a[i] x[i] with eight independent partial sums: the compiler vectorizes the lanes
+/// (a single running sum cannot be vectorized without reassociating floating point additions).
+inline double dot(const double* a, const double* x, int n) {
+  double acc[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    for (int k = 0; k < 8; ++k) {
+      acc[k] += a[i + k] * x[i + k];
+    }
+  }
+  double sum = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+  for (; i < n; ++i) {
+    sum += a[i] * x[i];
+  }
+  return sum;
+}
+}  // namespace
+
+void gemvT(int m, int n, double alpha, const double* A, int lda, const double* x, double* y,
+           bool overwrite) {
+  for (int j = 0; j < n; ++j) {
+    const double d = alpha * dot(A + static_cast<long>(j) * lda, x, m);
+    y[j] = overwrite ? d : y[j] + d;
+  }
+}
+
+void trmvLowerN(int n, const double* L, int ldl, const double* x, double* y, bool overwrite) {
+  if (overwrite) {
+    for (int i = 0; i < n; ++i) {
+      y[i] = 0.0;
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    const double* l = L + static_cast<long>(j) * ldl;
+    const double xj = x[j];
+    for (int i = j; i < n; ++i) {
+      y[i] += l[i] * xj;
+    }
+  }
+}
+
+void trmvLowerT(int n, const double* L, int ldl, const double* x, double* y, bool overwrite) {
+  for (int j = 0; j < n; ++j) {
+    const double d = dot(L + static_cast<long>(j) * ldl + j, x + j, n - j);
+    y[j] = overwrite ? d : y[j] + d;
+  }
+}
+
+void trsvLowerN(int n, const double* L, int ldl, double* x) {
+  for (int j = 0; j < n; ++j) {
+    const double* l = L + static_cast<long>(j) * ldl;
+    const double xj = x[j] / l[j];
+    x[j] = xj;
+    for (int i = j + 1; i < n; ++i) {
+      x[i] -= l[i] * xj;
+    }
+  }
+}
+
+void trsvLowerT(int n, const double* L, int ldl, double* x) {
+  for (int j = n - 1; j >= 0; --j) {
+    const double* l = L + static_cast<long>(j) * ldl;
+    x[j] = (x[j] - dot(l + j + 1, x + j + 1, n - j - 1)) / l[j];
   }
 }
 

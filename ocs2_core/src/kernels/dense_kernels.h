@@ -13,6 +13,10 @@ namespace ocs2::kernels {
 void gemmNN(int m, int n, int k, double alpha, const double* A, int lda, const double* B, int ldb,
             double* C, int ldc, bool lowerB, bool overwrite);
 
+/// C(m x n) (+)= alpha * A(m x k) * B(n x k)', all column-major (overwrite: C = ..., else +=).
+void gemmNT(int m, int n, int k, double alpha, const double* A, int lda, const double* B, int ldb,
+            double* C, int ldc, bool overwrite);
+
 /// Lower triangle (plus whole diagonal blocks) of C(n x n) += alpha * A(n x k) * A(n x k)'.
 /// Entries strictly above the diagonal inside a diagonal block are overwritten with garbage.
 void syrkLowerNT(int n, int k, double alpha, const double* A, int lda, double* C, int ldc);
@@ -29,6 +33,20 @@ int choleskyLower(int n, double* A, int lda, int firstSemidefinite);
 }  // namespace ocs2::kernels
 
 namespace ocs2::kernels {
+
+/// y(m) (+)= alpha * A(m x n) * x (overwrite: y = ..., else +=).
+void gemvN(int m, int n, double alpha, const double* A, int lda, const double* x, double* y,
+           bool overwrite);
+/// y(n) (+)= alpha * A(m x n)' * x.
+void gemvT(int m, int n, double alpha, const double* A, int lda, const double* x, double* y,
+           bool overwrite);
+/// y(n) (+)= L * x and y(n) (+)= L' * x for the lower triangle of L (n x n); entries above the
+/// diagonal are never read. y must not alias x.
+void trmvLowerN(int n, const double* L, int ldl, const double* x, double* y, bool overwrite);
+void trmvLowerT(int n, const double* L, int ldl, const double* x, double* y, bool overwrite);
+/// In place x := L^{-1} x and x := L^{-T} x for the lower triangle of L (n x n, non-zero diagonal).
+void trsvLowerN(int n, const double* L, int ldl, double* x);
+void trsvLowerT(int n, const double* L, int ldl, double* x);
 
 /// B(n x m) = A(m x n)', column-major (cache-blocked).
 void transposeCopy(int m, int n, const double* A, int lda, double* B, int ldb);

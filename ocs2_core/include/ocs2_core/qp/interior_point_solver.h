@@ -54,13 +54,17 @@ class InteriorPointSolver {
   /// Back-substitution of the factorized Newton system for the current rc_; fills trial_ (dw,
   /// dlambda), ds_, dz_.
   void solveNewtonStep(const OcpQp& qp, const OcpQpSolution& sol);
+  /// The two halves of solveNewtonStep around the Riccati back-substitution.
+  void setupNewtonRhs(const OcpQp& qp, const OcpQpSolution& sol);
+  void finishNewtonStep(const OcpQp& qp, const OcpQpSolution& sol);
   scalar_t maxStep(const OcpQpSolution& current) const;
 
   InteriorPointSettings settings_;
   OcpQpDims dims_;
   RiccatiSolver riccati_;
-  OcpQp newton_;         ///< Newton system (A, B, b copied once per solve)
-  OcpQpSolution trial_;  ///< solution of the Newton system (full new iterate)
+  OcpQp newton_;                     ///< Newton system (A, B, b copied once per solve)
+  OcpQpSolution trial_;              ///< solution of the Newton system (full new iterate)
+  std::vector<matrix_t> wCu_, wCx_;  ///< diag(W) C per stage
   std::vector<vector_t> w_, ds_, dz_, dsAff_, dzAff_, y_, rc_, rp_, rdx_, rdu_, rb_;
   std::vector<std::vector<int>> boxIndex_;  ///< per stage/row: input index for box rows, -1 else
   std::vector<char> hasStateRows_, allBox_;

@@ -27,6 +27,10 @@ struct NodeLqModel {
 /// du = Pu dv + Px dx + p. isTerminal: only the cost's state part is used.
 void assembleQpStage(NodeLqModel& node, bool isTerminal, OcpQpStage& stage);
 
+/// Node model whose cost, dynamics and hard rows are those of an OcpQp stage (no equalities):
+/// for benchmarks and tests that add equalities to a QP.
+void nodeModelFromStage(const OcpQpStage& stage, NodeLqModel& node);
+
 /// du = Pu dv + Px dx + p and the full-input gain K = Px + Pu K~ (for the feedback policy).
 void expandProjectedInput(const NodeLqModel& node, const vector_t& dx, const vector_t& dv,
                           vector_t& du);

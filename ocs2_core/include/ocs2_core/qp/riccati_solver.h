@@ -53,6 +53,13 @@ class RiccatiSolver {
   OcpQpDims dims_;
   /// Classical step for stage k (P_{k+1} indefinite, or P_k not p.s.d. in the square-root path).
   bool factorizeStageClassical(const OcpQp& qp, int k);
+  /// Matrix sweep; withVectors: also the vector sweep (p_k, k_k) stage by stage (solve()).
+  QpStatus factorize(const OcpQp& qp, bool withVectors);
+  /// p_k and k_k from p_{k+1}; haveBAt: BAt_ holds [B_k A_k]' (square-root step just done).
+  void backwardVectorStep(const OcpQpStage& stage, int k, bool haveBAt);
+  /// x, u from x0 and the costates lambda_k = p_k + P_k x_k.
+  void forwardPass(const OcpQp& qp, OcpQpSolution& solution);
+  void costate(int k, const vector_t& x, vector_t& lambda) const;
   void fillStageCost(const OcpQpStage& stage, int k);
   /// Lower Cholesky factor of P_k: the trailing block of H_k's factor, or L_k.
   Eigen::Ref<const matrix_t> lowerFactor(int k) const;
@@ -67,7 +74,8 @@ class RiccatiSolver {
   mutable std::vector<matrix_t> K_;
   std::vector<vector_t> kff_, p_;
   matrix_t BAt_, N_, PBA_, HupdateTmp_;
-  vector_t t_, v_, gu_, gx_, l_;
+  mutable vector_t v_;
+  vector_t t_, gu_, gx_, l_;
 };
 
 }  // namespace ocs2

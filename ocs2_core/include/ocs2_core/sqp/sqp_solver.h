@@ -23,6 +23,11 @@ struct SqpSettings {
   scalar_t stepTolerance = 1e-8;                    ///< ||dw||_2 below this: converged
   /// Relative cost change (with theta < theta_min) below this: converged.
   scalar_t costTolerance = 1e-12;
+  /// KKT stopping: converged when the primal residual (max-abs dynamics defect, equality and
+  /// hard-inequality violation) and the dual residual (max-abs gradient of the projected QP's
+  /// Lagrangian at the current iterate, with the QP's multipliers) are both below these.
+  scalar_t primalTolerance = 1e-9;
+  scalar_t dualTolerance = 1e-9;
   int numThreads = 1;
   LineSearchSettings lineSearch;
   InteriorPointSettings interiorPoint;
@@ -44,9 +49,12 @@ struct SqpIterationMetrics {
   scalar_t theta = 0.0;                 ///< (6.36)
   scalar_t maxDynamicsViolation = 0.0;  ///< max-abs defect incl. initial state
   scalar_t maxEqualityViolation = 0.0;
-  scalar_t minSoftConstraint = 0.0;  ///< min h over all soft inequalities (>= 0: satisfied)
-  scalar_t stepNorm = 0.0;           ///< ||dw||_2
-  scalar_t alpha = 0.0;              ///< accepted step size
+  scalar_t maxInequalityViolation = 0.0;  ///< max(0, -c) over the hard inequalities
+  scalar_t primalResidual = 0.0;          ///< max of the three violations above
+  scalar_t dualResidual = 0.0;            ///< see SqpSettings::dualTolerance
+  scalar_t minSoftConstraint = 0.0;       ///< min h over all soft inequalities (>= 0: satisfied)
+  scalar_t stepNorm = 0.0;                ///< ||dw||_2
+  scalar_t alpha = 0.0;                   ///< accepted step size
   StepBranch branch = StepBranch::Rejected;
   int qpIterations = 0;
   scalar_t lqMs = 0.0, qpMs = 0.0, lineSearchMs = 0.0;
@@ -113,6 +121,10 @@ class SqpSolver {
   void evaluateNode(int k, int worker, const std::vector<vector_t>& xs,
                     const std::vector<vector_t>& us);
   MeritPoint sumMerit(const vector_t& x0) const;
+  /// Max-abs gradient of the projected QP's Lagrangian at the current iterate (dw = 0).
+  scalar_t dualResidual();
+  /// Violation of hard rows c >= 0 into the node's sums.
+  void addInequalityViolation(int k, const vector_t& c);
   void buildPolicy();
   scalar_t nodeWeight(int k) const;
 
@@ -124,12 +136,11 @@ class SqpSolver {
   std::vector<vector_t> x_, u_, dx_, du_, xTrial_, uTrial_;
   std::vector<NodeLqModel> nodes_;
   std::vector<scalar_t> nodeCost_, nodeDefectSq_, nodeEqualitySq_, nodeDefectMax_, nodeEqualityMax_,
-      nodeMinSoft_;
+      nodeInequalitySq_, nodeInequalityMax_, nodeMinSoft_;
   std::vector<char> nodeFinite_, nodeProjectionOk_;
   struct WorkerScratch {
     DiscretizationWorkspace discretization;
-    VectorFunctionLinearApproximation linearization;
-    vector_t vector, vector2;
+    vector_t vector;
   };
   std::vector<WorkerScratch> scratch_;
   OcpQp qp_;
@@ -143,6 +154,7 @@ class SqpSolver {
   Policy policy_;
   std::vector<matrix_t> fullGains_;
   bool hasSolution_ = false;
+  bool workersWarm_ = false;  ///< every pool thread has evaluated every node once
 };
 
 }  // namespace ocs2

@@ -23,6 +23,9 @@ class ThreadPool {
 
   int numThreads() const { return numThreads_; }
   void parallelFor(int n, const std::function<void(int index, int worker)>& body);
+  /// Calls body(worker) once on every thread of the pool (the caller is worker 0), one after the
+  /// other: e.g. to let each thread size its thread-local scratch before real-time use.
+  void runOnEachWorker(const std::function<void(int worker)>& body);
 
  private:
   void workerLoop(int worker);
@@ -33,6 +36,8 @@ class ThreadPool {
   std::mutex mutex_;
   std::condition_variable start_, done_;
   const std::function<void(int, int)>* body_ = nullptr;
+  const std::function<void(int)>* eachBody_ = nullptr;
+  std::mutex serialMutex_;  ///< serializes runOnEachWorker bodies
   int count_ = 0;
   std::atomic<int> next_{0};
   int busyWorkers_ = 0;
