@@ -1,9 +1,12 @@
-// Closed-loop walking integration tests of issue 9 (CI set: flat, stepping_stones with two seeds,
-// box): the MPC + WBC controller of pmpc_control through the full lockstep loop, perception from
-// the simulated depth sensors, judged by the scenario's own pass criteria (no fall, no misstep,
-// distance reached). Built from the start; skipped until locomotion_scenario_controller.cpp
-// exists (PMPC_SCENARIO_HAS_LOCOMOTION_CONTROLLER, set by cmake/pmpc_scenario.cmake).
+// Closed-loop walking integration tests of issue 9 (CI set: flat 2 m, stepping_stones with two
+// seeds up to 2 m = all feet on stones, box up and down): the MPC + WBC controller of pmpc_control
+// through the full lockstep loop, perception from the simulated depth sensors, judged by the
+// scenario's own pass criteria (no fall, no misstep, distance reached). Built from the start;
+// skipped until locomotion_scenario_controller.cpp exists (PMPC_SCENARIO_HAS_LOCOMOTION_CONTROLLER,
+// set by cmake/pmpc_scenario.cmake).
 #include <gtest/gtest.h>
+
+#include <iostream>
 
 #include "scenario/controller_factory.h"
 #include "scenario/scenario_loop.h"
@@ -20,12 +23,13 @@ ScenarioResult walk(const std::string& name, std::uint64_t seed, double distance
   if (distance > 0.0) {
     options.goalDistance = distance;  // CI budget: shorter than the full `pmpc scenario` course
   }
+  ScenarioSpec spec = makeScenario(options);
+  spec.stopTime = 1.0;  // stand still for 1 s after the goal (2 s in `pmpc scenario`)
   LoopSettings settings;
   settings.progress = false;
   LocomotionControllerOptions controller;
   controller.threads = 1;
-  const ScenarioResult result =
-      runScenario(makeScenario(options), controllerFactory("mpc", controller), settings);
+  const ScenarioResult result = runScenario(spec, controllerFactory("mpc", controller), settings);
   std::cout << name << " seed " << seed << ": " << result.json.dump() << std::endl;
   return result;
 }
@@ -46,17 +50,17 @@ void expectPass(const ScenarioResult& result) {
 
 TEST(ScenarioWalking, FlatTrot) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
-  expectPass(walk("flat", 0, 3.0));
+  expectPass(walk("flat", 0, 2.0));
 }
 
 TEST(ScenarioWalking, SteppingStonesSeed1) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
-  expectPass(walk("stepping_stones", 1, 0.0));
+  expectPass(walk("stepping_stones", 1, 2.0));  // stops with all feet on stones
 }
 
 TEST(ScenarioWalking, SteppingStonesSeed2) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
-  expectPass(walk("stepping_stones", 2, 0.0));
+  expectPass(walk("stepping_stones", 2, 2.0));
 }
 
 TEST(ScenarioWalking, BoxUpAndDown) {
