@@ -147,6 +147,34 @@ TEST(ScenarioLoop, PerceptionSnapshotsEvery50msMatchTheGround) {
   EXPECT_EQ(result.json["feet"].size(), 4U);
 }
 
+TEST(ScenarioLoop, PerceivedStonesAheadMatchTheScene) {
+  auto record = std::make_shared<Record>();
+  ScenarioOptions options;
+  options.name = "stepping_stones";
+  options.seed = 5;
+  options.duration = 1.0;
+  const ScenarioSpec spec = makeScenario(options);
+  LoopSettings settings;
+  settings.progress = false;
+  runScenario(spec, recordingFactory(record), settings);
+  ASSERT_TRUE(record->lastTerrain);
+  // Every stone whose top the front camera sees from the start platform (0.8..1.8 m ahead):
+  // the snapshot's elevation at its centre is the stone's true top (ground truth: the scene).
+  int checked = 0;
+  for (const auto& box : spec.scene.boxes) {
+    const double x = box.center.x();
+    if (x < 0.8 || x > 1.8 || box.size.x() > 0.5) {
+      continue;  // not a stone in view (platforms are 1 m long)
+    }
+    const double perceived =
+        pmpc::locomotion::terrainHeight(record->lastTerrain.get(), NAN, x, box.center.y());
+    EXPECT_NEAR(perceived, box.topHeight(), 0.03) << "stone at " << x << ", " << box.center.y();
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
+  EXPECT_FALSE(record->lastTerrain->regions.empty());
+}
+
 TEST(ScenarioLoop, LimpRobotFallsAndFails) {
   auto record = std::make_shared<Record>();
   LoopSettings settings;
