@@ -48,6 +48,27 @@ void expectPass(const ScenarioResult& result) {
   EXPECT_TRUE(result.pass);
 }
 
+TEST(ScenarioWalking, SameSeedSameRunWithTheMpc) {
+  PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
+  // 1.5 s: standing, then the first trot steps, with perception in the loop. Everything but the
+  // wall-time figures must repeat exactly (lockstep: the MPC runs synchronously).
+  ScenarioOptions options;
+  options.name = "flat";
+  options.duration = 1.5;
+  LoopSettings settings;
+  settings.progress = false;
+  auto run = [&] {
+    nlohmann::json json =
+        runScenario(makeScenario(options), controllerFactory("mpc", {}), settings).json;
+    json.erase("timing");
+    json.erase("realtime_factor");
+    json.erase("deadline_misses");
+    return json.dump();
+  };
+  const std::string first = run();
+  EXPECT_EQ(first, run());
+}
+
 TEST(ScenarioWalking, FlatTrot) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
   expectPass(walk("flat", 0, 2.0));
