@@ -78,8 +78,8 @@ struct ControllerReport {
   /// Ticks on which the controller fell back (no policy yet, WBC QP infeasible -> joint PD,
   /// terrain fallback plane, ...): the "fallback count" of the scenario JSON.
   long fallbacks = 0;
-  /// Deadline misses as the controller counts them (real-time use); the loop adds its own count
-  /// of updateMpc() calls whose wall time exceeded the MPC period.
+  /// Deadline misses as the controller counts them (real-time use); the loop also counts the
+  /// updateMpc() calls whose wall time exceeded the MPC period and reports the larger count.
   long deadlineMisses = 0;
   /// Anything else worth printing (name, value), copied into the JSON's "controller" object.
   std::vector<std::pair<std::string, double>> counters;

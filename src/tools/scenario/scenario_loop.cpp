@@ -390,7 +390,9 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
   j["terrain_updates"] = terrainUpdates;
   j["controller"] = counters;
   // Wall-time figures (machine dependent).
-  j["deadline_misses"] = loopDeadlineMisses + report.deadlineMisses;
+  // Both count updates longer than the MPC period (the loop around updateMpc, the controller
+  // inside it): the same events, so the larger count, not the sum.
+  j["deadline_misses"] = std::max(loopDeadlineMisses, report.deadlineMisses);
   j["realtime_factor"] = totalWallS > 0.0 ? simulated / totalWallS : 0.0;
   nlohmann::json timing;
   timing["parts"] = mpcParts;  // as the controller reports them (MPC parts, WBC, tick)
