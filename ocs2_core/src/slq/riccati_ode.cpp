@@ -43,52 +43,80 @@ void riccatiRhs(const ScalarFunctionQuadraticApproximation& c,
     ds.noalias() += ws.RinvM.transpose() * ws.m;
   }
 }
-}  // namespace
 
-int riccatiSubsteps(const ScalarFunctionQuadraticApproximation& c,
-                    const VectorFunctionLinearApproximation& d, const matrix_t& S, scalar_t h,
-                    scalar_t maxStepScale, RiccatiOdeWorkspace& ws) {
-  const int nv = static_cast<int>(c.dfduu.rows());
+/// ||A - B R^-1 (P + B'S)||_inf (upper bound of the closed-loop spectral radius). Requires R
+/// factorized in `ws`.
+scalar_t closedLoopRate(const ScalarFunctionQuadraticApproximation& c,
+                        const VectorFunctionLinearApproximation& d, const matrix_t& S,
+                        RiccatiOdeWorkspace& ws) {
   ws.Acl = d.dfdx;
-  if (nv > 0) {
+  if (c.dfduu.rows() > 0) {
     ws.M = c.dfdux;
     ws.M.noalias() += d.dfdu.transpose() * S;
     ws.RinvM = ws.Rfactor.solve(ws.M);
     ws.Acl.noalias() -= d.dfdu * ws.RinvM;
   }
-  const scalar_t rate = ws.Acl.cwiseAbs().rowwise().sum().maxCoeff();
-  if (!std::isfinite(rate)) {
-    return 1;
-  }
-  return std::max(1, static_cast<int>(std::ceil(h * rate / maxStepScale)));
+  return ws.Acl.cwiseAbs().rowwise().sum().maxCoeff();
 }
 
-bool integrateRiccatiBackward(const ScalarFunctionQuadraticApproximation& c,
-                              const VectorFunctionLinearApproximation& d, scalar_t h, int substeps,
-                              RiccatiOdeWorkspace& ws, ValueFunctionSample& value) {
+/// One classic RK4 step of length hs (negative: backward in time) from `value` into ws.next.
+void rk4Step(const ScalarFunctionQuadraticApproximation& c,
+             const VectorFunctionLinearApproximation& d, const ValueFunctionSample& value,
+             scalar_t hs, RiccatiOdeWorkspace& ws) {
+  riccatiRhs(c, d, value.S, value.s, ws, ws.dS[0], ws.ds[0]);
+  ws.stage.S = value.S + (0.5 * hs) * ws.dS[0];
+  ws.stage.s = value.s + (0.5 * hs) * ws.ds[0];
+  riccatiRhs(c, d, ws.stage.S, ws.stage.s, ws, ws.dS[1], ws.ds[1]);
+  ws.stage.S = value.S + (0.5 * hs) * ws.dS[1];
+  ws.stage.s = value.s + (0.5 * hs) * ws.ds[1];
+  riccatiRhs(c, d, ws.stage.S, ws.stage.s, ws, ws.dS[2], ws.ds[2]);
+  ws.stage.S = value.S + hs * ws.dS[2];
+  ws.stage.s = value.s + hs * ws.ds[2];
+  riccatiRhs(c, d, ws.stage.S, ws.stage.s, ws, ws.dS[3], ws.ds[3]);
+  ws.next.S = value.S + (hs / 6.0) * (ws.dS[0] + 2.0 * ws.dS[1] + 2.0 * ws.dS[2] + ws.dS[3]);
+  ws.next.s = value.s + (hs / 6.0) * (ws.ds[0] + 2.0 * ws.ds[1] + 2.0 * ws.ds[2] + ws.ds[3]);
+  // Round-off makes S drift from symmetry; the exact solution is symmetric.
+  ws.stage.S = 0.5 * (ws.next.S + ws.next.S.transpose());
+  ws.next.S = ws.stage.S;
+}
+}  // namespace
+
+int integrateRiccatiBackward(const ScalarFunctionQuadraticApproximation& c,
+                             const VectorFunctionLinearApproximation& d, scalar_t h,
+                             scalar_t maxStepScale, RiccatiOdeWorkspace& ws,
+                             ValueFunctionSample& value) {
   if (!factorizeInputHessian(c, ws)) {
-    return false;
+    return -1;
   }
-  // Backward in time: t goes from t+h to t, i.e. steps of -hs in the forward-time derivative.
-  const scalar_t hs = -h / static_cast<scalar_t>(substeps);
-  for (int step = 0; step < substeps; ++step) {
-    riccatiRhs(c, d, value.S, value.s, ws, ws.dS[0], ws.ds[0]);
-    ws.stage.S = value.S + (0.5 * hs) * ws.dS[0];
-    ws.stage.s = value.s + (0.5 * hs) * ws.ds[0];
-    riccatiRhs(c, d, ws.stage.S, ws.stage.s, ws, ws.dS[1], ws.ds[1]);
-    ws.stage.S = value.S + (0.5 * hs) * ws.dS[1];
-    ws.stage.s = value.s + (0.5 * hs) * ws.ds[1];
-    riccatiRhs(c, d, ws.stage.S, ws.stage.s, ws, ws.dS[2], ws.ds[2]);
-    ws.stage.S = value.S + hs * ws.dS[2];
-    ws.stage.s = value.s + hs * ws.ds[2];
-    riccatiRhs(c, d, ws.stage.S, ws.stage.s, ws, ws.dS[3], ws.ds[3]);
-    value.S += (hs / 6.0) * (ws.dS[0] + 2.0 * ws.dS[1] + 2.0 * ws.dS[2] + ws.dS[3]);
-    value.s += (hs / 6.0) * (ws.ds[0] + 2.0 * ws.ds[1] + 2.0 * ws.ds[2] + ws.ds[3]);
-    // Round-off makes S drift from symmetry; the exact solution is symmetric.
-    ws.stage.S = 0.5 * (value.S + value.S.transpose());
-    value.S = ws.stage.S;
+  int steps = 0;
+  scalar_t remaining = h;
+  // Steps shorter than this are round-off, not a stiffness answer: give up (non-finite S).
+  const scalar_t minStep = 1e-12 * std::max(h, 1e-300);
+  while (remaining > minStep) {
+    const scalar_t rate = closedLoopRate(c, d, value.S, ws);
+    if (!std::isfinite(rate)) {
+      return -1;
+    }
+    // Equal steps over what is left, each within the stability bound of the current S.
+    const scalar_t pieces = std::max(1.0, std::ceil(remaining * rate / maxStepScale));
+    scalar_t hs = remaining / pieces;
+    while (true) {
+      rk4Step(c, d, value, -hs, ws);
+      const bool finite = ws.next.S.allFinite() && ws.next.s.allFinite();
+      if (finite && hs * closedLoopRate(c, d, ws.next.S, ws) <= 2.0 * maxStepScale) {
+        break;
+      }
+      hs *= 0.5;
+      if (hs < minStep) {
+        return -1;
+      }
+    }
+    std::swap(value.S, ws.next.S);
+    std::swap(value.s, ws.next.s);
+    remaining -= hs;
+    ++steps;
   }
-  return true;
+  return steps;
 }
 
 void riccatiGains(const ScalarFunctionQuadraticApproximation& c,

@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "ocs2_core/policy/grid_policy.h"
+
 namespace ocs2 {
 
 namespace {
@@ -56,10 +58,13 @@ SlqSolver::SlqSolver(std::shared_ptr<const OptimalControlProblem> problem, SlqSe
   if (!(settings_.dt > 0.0) || settings_.maxIterations < 1 || !(settings_.minStepSize > 0.0) ||
       !(settings_.backtrack > 0.0 && settings_.backtrack < 1.0) ||
       !(settings_.equalityPenalty >= 0.0) || !(settings_.riccatiStepScale > 0.0) ||
-      !(settings_.maxStateMagnitude > 0.0)) {
+      !(settings_.maxStateMagnitude > 0.0) || !(settings_.floorTolerance >= 0.0) ||
+      !(settings_.minRegularization > 0.0) ||
+      !(settings_.maxRegularization >= settings_.minRegularization)) {
     throw std::invalid_argument(
         "SlqSolver: need dt > 0, maxIterations >= 1, minStepSize > 0, 0 < backtrack < 1, "
-        "equalityPenalty >= 0, riccatiStepScale > 0, maxStateMagnitude > 0");
+        "equalityPenalty >= 0, riccatiStepScale > 0, maxStateMagnitude > 0, floorTolerance >= 0, "
+        "0 < minRegularization <= maxRegularization");
   }
 }
 
@@ -258,14 +263,17 @@ bool SlqSolver::approximate(SlqStatus& status, std::string& message) {
   return true;
 }
 
-bool SlqSolver::backwardPass(SlqStatus& status, std::string& message, int& substeps) {
+bool SlqSolver::backwardPass(SlqStatus& status, std::string& message, scalar_t regularization,
+                             SlqIterationMetrics& metrics) {
   const int N = static_cast<int>(grid_.size()) - 1;
   value_.resize(N + 1);
   gains_.resize(N + 1);
   feedforward_.resize(N + 1);
   value_[N].S = nodes_[N].cost.dfdxx;
   value_[N].s = nodes_[N].cost.dfdx;
+  int& substeps = metrics.riccatiSubsteps;
   substeps = 0;
+  metrics.predictedDecrease = 0.0;
   for (int k = N - 1; k >= 0; --k) {
     NodeLqModel& node = nodes_[k];
     if (grid_[k].preEvent) {
@@ -278,7 +286,16 @@ bool SlqSolver::backwardPass(SlqStatus& status, std::string& message, int& subst
       continue;
     }
     const bool projected = node.equalities.f.size() > 0;
-    const ScalarFunctionQuadraticApproximation& cost = projected ? node.projectedCost : node.cost;
+    const ScalarFunctionQuadraticApproximation* costModel =
+        projected ? &node.projectedCost : &node.cost;
+    if (regularization > 0.0) {
+      // Levenberg-Marquardt (Marquardt's scaling): R + rho diag(R) shortens and turns the step
+      // toward the gradient where the LQ model does not predict the rollout.
+      regularizedCost_ = *costModel;
+      regularizedCost_.dfduu.diagonal() += regularization * costModel->dfduu.diagonal().cwiseAbs();
+      costModel = &regularizedCost_;
+    }
+    const ScalarFunctionQuadraticApproximation& cost = *costModel;
     const VectorFunctionLinearApproximation& flow =
         projected ? node.projectedDynamics : node.dynamics;
     if (!factorizeInputHessian(cost, riccati_)) {
@@ -288,29 +305,34 @@ bool SlqSolver::backwardPass(SlqStatus& status, std::string& message, int& subst
       return false;
     }
     const scalar_t h = grid_[k + 1].time - grid_[k].time;
-    // Fixed step matching the grid: the LQ model exists at the rollout nodes only and is held
-    // over the interval like the input (zero-order hold) and the cost (rectangle rule), so a
-    // finer or adaptive step would only integrate that piecewise-constant model more precisely.
-    // Substeps are added where the closed loop is fast (stiffness guard for RK4).
-    const int m =
-        riccatiSubsteps(cost, flow, value_[k + 1].S, h, settings_.riccatiStepScale, riccati_);
+    // The LQ model exists at the rollout nodes only and is held over the interval like the input
+    // (zero-order hold) and the cost (rectangle rule): RK4 with steps sized for stability of the
+    // closed loop (riccati_ode.h) integrates that piecewise-constant model; an error-controlled
+    // step would only integrate it more precisely than it models the problem.
     // Two halves: the gains of the interval come from the value function at its midpoint. The
     // input is held over [t_k, t_k+1], and a held input matches the continuous optimal control at
     // the interval's centre to second order (midpoint rule); sampling at t_k would shift the whole
     // policy by h/2 (an O(h) error in u against the SQP's transcription of the same grid).
     value_[k] = value_[k + 1];
-    bool ok = integrateRiccatiBackward(cost, flow, 0.5 * h, m, riccati_, value_[k]);
-    if (ok && value_[k].S.allFinite() && value_[k].s.allFinite()) {
+    int m = integrateRiccatiBackward(cost, flow, 0.5 * h, settings_.riccatiStepScale, riccati_,
+                                     value_[k]);
+    bool ok = m >= 0;
+    if (ok) {
+      substeps += m;
       riccatiGains(cost, flow, value_[k], riccati_, projectedGain_, projectedFeedforward_);
-      ok = integrateRiccatiBackward(cost, flow, 0.5 * h, m, riccati_, value_[k]);
+      m = integrateRiccatiBackward(cost, flow, 0.5 * h, settings_.riccatiStepScale, riccati_,
+                                   value_[k]);
+      ok = m >= 0;
+      substeps += std::max(m, 0);
     }
-    substeps += 2 * m;
-    if (!ok || !value_[k].S.allFinite() || !value_[k].s.allFinite()) {
+    if (!ok) {
       status = SlqStatus::RiccatiFailed;
       message = "Riccati ODE failed on the interval at t = " + std::to_string(grid_[k].time) +
                 " (input Hessian not positive definite or non-finite value function)";
       return false;
     }
+    // DDP's first-order prediction: dJ/dalpha = sum h (r + B's)' l = -sum h l' R l.
+    metrics.predictedDecrease += h * projectedFeedforward_.dot(cost.dfduu * projectedFeedforward_);
     // Full-input gains (3.15).
     if (projected) {
       expandProjectedGain(node, projectedGain_, gains_[k]);
@@ -325,22 +347,8 @@ bool SlqSolver::backwardPass(SlqStatus& status, std::string& message, int& subst
 }
 
 void SlqSolver::buildPolicy() {
-  const int N = static_cast<int>(grid_.size()) - 1;
-  policy_.times.resize(N + 1);
-  policy_.states.resize(N + 1);
-  policy_.inputs.resize(N + 1);
-  policy_.gains.resize(N + 1);
-  int lastRegular = 0;
-  for (int k = 0; k <= N; ++k) {
-    policy_.times[k] = grid_[k].time;
-    policy_.states[k] = nominal_.x[k];
-    if (k < N && !grid_[k].preEvent) {
-      lastRegular = k;
-    }
-    // Pre-event and final nodes carry no input: hold the last regular one (as the SQP does).
-    policy_.inputs[k] = nominal_.u[lastRegular];
-    policy_.gains[k] = gains_[lastRegular];
-  }
+  fillPolicyFromGrid(grid_, nominal_.x, nominal_.u, gains_, policy_);
+  policy_.modeSchedule = *modeSchedule_;
   hasPolicy_ = true;
 }
 
@@ -352,6 +360,7 @@ SlqResult SlqSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
   }
   SlqResult result;
   targets_ = &targets;
+  modeSchedule_ = &modeSchedule;
   grid_ = makeTimeGrid(t0, tf, settings_.dt, modeSchedule);
   gains_.clear();
   feedforward_.clear();
@@ -373,8 +382,6 @@ SlqResult SlqSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
   result.finalMerit = nominal_.merit;
   result.finalEqualityViolation = nominal_.maxEqualityViolation;
 
-  scalar_t lastRelativeChange = std::numeric_limits<scalar_t>::infinity();
-  scalar_t firstFeedforward = 0.0;
   for (int iter = 0; iter < settings_.maxIterations; ++iter) {
     SlqIterationMetrics metrics;
     metrics.cost = nominal_.cost;
@@ -393,61 +400,68 @@ SlqResult SlqSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
       return fail(status, message);
     }
 
-    start = std::chrono::steady_clock::now();
-    const bool riccatiOk = backwardPass(status, message, metrics.riccatiSubsteps);
-    metrics.riccatiMs = elapsedMs(start);
-    result.timing.riccatiMs += metrics.riccatiMs;
-    if (!riccatiOk) {
-      gains_.clear();
-      result.metrics.push_back(metrics);
-      return fail(status, message);
-    }
-    for (std::size_t k = 0; k < feedforward_.size(); ++k) {
-      if (feedforward_[k].size() > 0) {
-        metrics.maxFeedforward =
-            std::max(metrics.maxFeedforward, feedforward_[k].lpNorm<Eigen::Infinity>());
-      }
-    }
-
-    if (iter == 0) {
-      firstFeedforward = metrics.maxFeedforward;
-    }
-    // Backtracking line search on the merit of the true (nonlinear) rollout.
-    start = std::chrono::steady_clock::now();
     bool accepted = false;
     bool anyRolloutOk = false;
     scalar_t bestTrialChange = std::numeric_limits<scalar_t>::infinity();
-    for (scalar_t alpha = 1.0; alpha >= settings_.minStepSize; alpha *= settings_.backtrack) {
-      if (!rollout(x0, alpha, false, trial_)) {
-        continue;  // diverged for this step: try a shorter one
+    const scalar_t tolerance = settings_.costTolerance * (1.0 + std::abs(nominal_.merit));
+    // Backward pass + line search; after a rejected search that is neither convergence nor the
+    // discretization floor, again with a stronger Levenberg-Marquardt term on the same LQ model.
+    // Every iteration starts unregularized (convergence is judged on unregularized passes only:
+    // a regularized step is short by construction), then rho = min, x10, ... max.
+    scalar_t regularization = 0.0;
+    while (true) {
+      start = std::chrono::steady_clock::now();
+      metrics.regularization = regularization;
+      const bool riccatiOk = backwardPass(status, message, regularization, metrics);
+      const scalar_t riccatiMs = elapsedMs(start);
+      metrics.riccatiMs += riccatiMs;
+      result.timing.riccatiMs += riccatiMs;
+      if (!riccatiOk) {
+        gains_.clear();
+        result.metrics.push_back(metrics);
+        return fail(status, message);
       }
-      anyRolloutOk = true;
-      bestTrialChange = std::min(bestTrialChange, std::abs(trial_.merit - nominal_.merit));
-      if (trial_.merit < nominal_.merit) {
-        metrics.alpha = alpha;
-        accepted = true;
+      metrics.maxFeedforward = 0.0;
+      for (const vector_t& l : feedforward_) {
+        if (l.size() > 0) {
+          metrics.maxFeedforward = std::max(metrics.maxFeedforward, l.lpNorm<Eigen::Infinity>());
+        }
+      }
+
+      // Backtracking line search on the merit of the true (nonlinear) rollout.
+      start = std::chrono::steady_clock::now();
+      for (scalar_t alpha = 1.0; alpha >= settings_.minStepSize; alpha *= settings_.backtrack) {
+        if (!rollout(x0, alpha, false, trial_)) {
+          continue;  // diverged for this step: try a shorter one
+        }
+        anyRolloutOk = true;
+        bestTrialChange = std::min(bestTrialChange, std::abs(trial_.merit - nominal_.merit));
+        if (trial_.merit < nominal_.merit) {
+          metrics.alpha = alpha;
+          accepted = true;
+          break;
+        }
+      }
+      const scalar_t lineSearchMs = elapsedMs(start);
+      metrics.lineSearchMs += lineSearchMs;
+      result.timing.lineSearchMs += lineSearchMs;
+      if (accepted) {
         break;
       }
-    }
-    metrics.lineSearchMs = elapsedMs(start);
-    result.timing.lineSearchMs += metrics.lineSearchMs;
-    result.metrics.push_back(metrics);
-    result.iterations = iter + 1;
-    const scalar_t tolerance = settings_.costTolerance * (1.0 + std::abs(nominal_.merit));
-    if (!accepted) {
-      // At the optimum round-off rejects every step: not a failure.
-      // The Riccati ODE models the continuous problem, the line search evaluates its RK4 /
-      // zero-order-hold transcription: their stationary points differ by O(dt). Within that
-      // band no step decreases the discrete merit although the feedforward is not zero; a
-      // failure right after a tiny accepted decrease is this discretization floor.
-      const bool stalled = iter > 0 && (lastRelativeChange <= settings_.stallTolerance ||
-                                        metrics.maxFeedforward <=
-                                            settings_.stallFeedforwardRatio * firstFeedforward);
-      if (metrics.maxFeedforward < settings_.feedforwardTolerance ||
-          (anyRolloutOk && bestTrialChange <= tolerance) || stalled) {
-        result.message = stalled ? "stopped at the discretization floor (last relative merit "
-                                   "change " +
-                                       std::to_string(lastRelativeChange) + ")"
+      // At the optimum round-off rejects every step: not a failure. Nor is the discretization
+      // floor (SlqSettings::floorTolerance): the LQ model predicts a negligible decrease.
+      const bool unregularized = regularization == 0.0;
+      const bool atFloor =
+          unregularized &&
+          metrics.predictedDecrease <= settings_.floorTolerance * (1.0 + std::abs(nominal_.merit));
+      if (unregularized && (metrics.maxFeedforward < settings_.feedforwardTolerance ||
+                            (anyRolloutOk && bestTrialChange <= tolerance) || atFloor)) {
+        result.metrics.push_back(metrics);
+        result.iterations = iter + 1;
+        result.message = atFloor ? "stopped at the discretization floor (the LQ model predicts a "
+                                   "decrease of " +
+                                       std::to_string(metrics.predictedDecrease) +
+                                       " that no step realizes)"
                                  : "";
         // The gains of this backward pass belong to the current rollout: publish them.
         buildPolicy();
@@ -456,20 +470,34 @@ SlqResult SlqSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
         result.timing.totalMs = elapsedMs(startTotal);
         return result;
       }
-      return fail(anyRolloutOk ? SlqStatus::LineSearchFailed : SlqStatus::RolloutDiverged,
-                  anyRolloutOk ? "no step size down to " + std::to_string(settings_.minStepSize) +
-                                     " decreased the merit " + std::to_string(nominal_.merit)
-                               : "every trial rollout diverged: " + message_);
+      if (regularization >= settings_.maxRegularization) {
+        result.metrics.push_back(metrics);
+        result.iterations = iter + 1;
+        return fail(anyRolloutOk ? SlqStatus::LineSearchFailed : SlqStatus::RolloutDiverged,
+                    anyRolloutOk ? "no step size down to " + std::to_string(settings_.minStepSize) +
+                                       " decreased the merit " + std::to_string(nominal_.merit) +
+                                       " (the LQ model predicted a decrease of " +
+                                       std::to_string(metrics.predictedDecrease) +
+                                       ", regularization up to " +
+                                       std::to_string(settings_.maxRegularization) + ")"
+                                 : "every trial rollout diverged: " + message_);
+      }
+      regularization = regularization == 0.0
+                           ? settings_.minRegularization
+                           : std::min(10.0 * regularization, settings_.maxRegularization);
+      ++metrics.regularizationRetries;
     }
+    result.metrics.push_back(metrics);
+    result.iterations = iter + 1;
     const scalar_t change = nominal_.merit - trial_.merit;
-    lastRelativeChange = change / (1.0 + std::abs(nominal_.merit));
     std::swap(nominal_, trial_);
     result.finalCost = nominal_.cost;
     result.finalMerit = nominal_.merit;
     result.finalEqualityViolation = nominal_.maxEqualityViolation;
     buildPolicy();
     result.success = true;
-    if (change <= tolerance || metrics.maxFeedforward < settings_.feedforwardTolerance) {
+    if (metrics.regularization == 0.0 &&
+        (change <= tolerance || metrics.maxFeedforward < settings_.feedforwardTolerance)) {
       result.status = SlqStatus::Converged;
       break;
     }

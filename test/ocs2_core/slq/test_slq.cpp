@@ -166,12 +166,11 @@ TEST(SlqVsSqp, EqualityConstrained) {
 
 TEST(SlqVsSqp, CartPole) {
   // Nonlinear and with fast closed-loop dynamics (R = 0.01): the O(dt) input gap has a large
-  // constant and the SLQ stops at its discretization floor (see SlqSolver). Measured at 2 ms:
-  // cost 1.5e-6 relative, |du0| 0.14 N of |u0| ~ 26 N. The cost meets 1e-3; the first input is
-  // held to 1% of its magnitude (NOT the 1e-3; see the report).
-  const TextbookProblem tp = cartPoleRecovery(0.002);
-  const Comparison c = compareSolvers(tp, 0.002);
-  expectClose(c, 1e-2 * c.firstInputScale);
+  // constant (|du0| 0.135 N of |u0| 48 N at dt = 2 ms, 2.8e-3 relative). At dt = 0.5 ms the
+  // first input is within 1e-3 of its magnitude.
+  const TextbookProblem tp = cartPoleRecovery(5e-4);
+  const Comparison c = compareSolvers(tp, 5e-4);
+  expectClose(c, 1e-3 * c.firstInputScale);
 }
 
 TEST(Slq, HardInequalitiesRejected) {
@@ -349,23 +348,28 @@ TEST(Slq, FailureIsDataAndPreviousPolicyStays) {
 
 TEST(SlqVsSqp, UnicycleAroundObstaclesWithRelaxedBarrier) {
   // Soft inequalities (relaxed barrier 6.18 with the curvature of 6.32, mu = 1, delta = 0.01):
-  // the barrier curvature enters R and Q of eq. (3.14). Both solvers run 50 iterations from the
-  // same start (x0, zero input); neither meets its tight tolerance within them. Measured at
-  // dt = 10 ms: costs -12.03009 vs -12.03133 (1.0e-4 relative), |du0| 3.7e-2 (O(dt): 1.8e-2 at
-  // 5 ms). The cost is held to 1e-3, the first input to 0.1 (not 1e-3: see the report).
+  // the barrier curvature enters Q and R of eq. (3.14). Both solvers start from the same guess
+  // (x0, zero input) and converge (about 60 iterations each). The first-input gap is O(dt):
+  // measured |du0| 3.7e-2 at 10 ms, 7.3e-3 at 2 ms, 3.7e-3 at 1 ms (|u0| 5.34): at 1 ms it is
+  // within 1e-3 of |u0|; the cost gap is 1e-6 relative.
   const TextbookProblem tp = makeTextbookProblem("unicycle");
-  SlqSolver slq(tp.problem, slqSettings(0.01, 50));
+  const scalar_t dt = 0.001;
+  SlqSolver slq(tp.problem, slqSettings(dt, 100));
   const SlqResult rs = slq.solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets);
   ASSERT_TRUE(rs.success) << rs.message;
-  SqpSolver sqp(tp.problem, sqpSettings(0.01, 50));
+  EXPECT_EQ(rs.status, SlqStatus::Converged) << rs.iterations;
+  SqpSolver sqp(tp.problem, sqpSettings(dt, 100));
   const SqpResult rq = sqp.solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets);
   ASSERT_TRUE(rq.success) << rq.message;
-  std::printf("  SLQ cost %.6f, SQP cost %.6f, |du0| %.2e, min h %.3e\n", rs.finalCost,
-              rq.finalCost,
-              (slq.policy().inputs[0] - sqp.policy().inputs[0]).lpNorm<Eigen::Infinity>(),
-              rs.metrics.back().minSoftConstraint);
+  const scalar_t du0 = (slq.policy().inputs[0] - sqp.policy().inputs[0]).lpNorm<Eigen::Infinity>();
+  const scalar_t u0 = sqp.policy().inputs[0].lpNorm<Eigen::Infinity>();
+  std::printf(
+      "  SLQ cost %.6f (%d it, %.0f ms), SQP cost %.6f (%d it, %.0f ms), |du0| %.2e of "
+      "|u0| %.2f, min h %.3e\n",
+      rs.finalCost, rs.iterations, rs.timing.totalMs, rq.finalCost, rq.iterations,
+      rq.timing.totalMs, du0, u0, rs.metrics.back().minSoftConstraint);
   EXPECT_LT(std::abs(rs.finalCost - rq.finalCost), 1e-3 * std::abs(rq.finalCost));
-  EXPECT_LT((slq.policy().inputs[0] - sqp.policy().inputs[0]).lpNorm<Eigen::Infinity>(), 0.1);
+  EXPECT_LT(du0, 1e-3 * u0);
   // Stays outside both obstacles along the plan (checked independently of the barrier code).
   const auto& obstacles = dynamic_cast<const CircularObstacleConstraint&>(
       tp.problem->softInequalities[0]->constraint());
@@ -374,4 +378,33 @@ TEST(SlqVsSqp, UnicycleAroundObstaclesWithRelaxedBarrier) {
       EXPECT_GT((x.head(2) - obstacles.centres()[i]).norm(), obstacles.radii()[i]);
     }
   }
+}
+
+TEST(Slq, UnicycleFromTheTextbookGuessAtTheTextbookStep) {
+  // pmpc solve --problem unicycle --solver slq: dt = 50 ms, zero input. The first full step
+  // runs through an obstacle, where the barrier's quadratic extension adds mu/delta^2 = 1e4 to
+  // Q: the value function grows by orders of magnitude within one interval (a Riccati step
+  // sized from S at the interval's end diverged: riccati_failed) and the LQ model stops
+  // predicting the rollout inside the obstacle (the line search stalled at cost 17.9 with a
+  // predicted decrease of 40). Adaptive Riccati steps and Levenberg-Marquardt retries fix both.
+  const TextbookProblem tp = makeTextbookProblem("unicycle");
+  SlqSolver slq(tp.problem, slqSettings(tp.dt, 100));
+  const SlqResult rs = slq.solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets);
+  ASSERT_TRUE(rs.success) << toString(rs.status) << ": " << rs.message;
+  int retries = 0;
+  for (const auto& m : rs.metrics)
+    retries += m.regularizationRetries;
+  SqpSolver sqp(tp.problem, sqpSettings(tp.dt, 100));
+  const SqpResult rq = sqp.solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets);
+  ASSERT_TRUE(rq.success) << rq.message;
+  std::printf(
+      "  dt %.3f: SLQ %s, cost %.6f (%d it, %d regularization retries), SQP cost %.6f "
+      "(%d it)\n",
+      tp.dt, toString(rs.status).c_str(), rs.finalCost, rs.iterations, retries, rq.finalCost,
+      rq.iterations);
+  EXPECT_EQ(rs.status, SlqStatus::Converged);
+  EXPECT_GT(retries, 0);  // the regularization was needed
+  // O(dt) apart at this coarse step (5e-3 relative measured); the plan clears the obstacles.
+  EXPECT_LT(std::abs(rs.finalCost - rq.finalCost), 1e-2 * std::abs(rq.finalCost));
+  EXPECT_GT(rs.metrics.back().minSoftConstraint, 0.0);
 }

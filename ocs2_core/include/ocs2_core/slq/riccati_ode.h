@@ -20,7 +20,7 @@ struct RiccatiOdeWorkspace {
   matrix_t dS[4];
   vector_t ds[4];
   vector_t Rinvr, m;
-  ValueFunctionSample stage;
+  ValueFunctionSample stage, next;
 };
 
 /// Riccati ODE of the (projected) continuous-time LQ model, held constant over one interval
@@ -31,18 +31,18 @@ struct RiccatiOdeWorkspace {
 /// with M = P + B'S:
 ///   -dS/dt = Q + A'S + S A - M' R^-1 M
 ///   -ds/dt = q + A's + S b - M' R^-1 (r + B's)
-/// Integrated backward from t+h to t with `substeps` classic RK4 steps. Returns false if R is not
-/// positive definite (then `value` is unspecified).
-bool integrateRiccatiBackward(const ScalarFunctionQuadraticApproximation& cost,
-                              const VectorFunctionLinearApproximation& flow, scalar_t h,
-                              int substeps, RiccatiOdeWorkspace& ws, ValueFunctionSample& value);
-
-/// Number of RK4 substeps over h so that h_sub * ||A - B R^-1 (P + B'S)||_inf <= maxStepScale:
-/// RK4 is stable for |h lambda| <~ 2.7, so the closed-loop rate bounds the step. Uses the
-/// factorization of R left in `ws` by the caller (R must be factorized). At least 1.
-int riccatiSubsteps(const ScalarFunctionQuadraticApproximation& cost,
-                    const VectorFunctionLinearApproximation& flow, const matrix_t& S, scalar_t h,
-                    scalar_t maxStepScale, RiccatiOdeWorkspace& ws);
+/// Integrated backward from t+h to t with classic RK4 steps of adaptive length: the linearized
+/// flow of S is the Lyapunov operator of A_cl = A - B R^-1 M (eigenvalues lambda_i + lambda_j),
+/// so each step is sized from the CURRENT S by h_sub * ||A_cl||_inf <= maxStepScale (RK4 is
+/// stable for |h lambda| <~ 2.7), and a step after which that bound is exceeded by more than 2x
+/// is repeated at half the length. A step size fixed from S at the interval's end fails when S
+/// grows by orders of magnitude inside one interval (a relaxed barrier's quadratic extension on
+/// an infeasible rollout adds mu/delta^2 to Q). Returns the number of accepted RK4 steps, or -1
+/// if R is not positive definite or the value function became non-finite.
+int integrateRiccatiBackward(const ScalarFunctionQuadraticApproximation& cost,
+                             const VectorFunctionLinearApproximation& flow, scalar_t h,
+                             scalar_t maxStepScale, RiccatiOdeWorkspace& ws,
+                             ValueFunctionSample& value);
 
 /// Gains of the HJB minimizer at one time: dv = l + K dx with K = -R^-1 (P + B'S),
 /// l = -R^-1 (r + B's)  (the unconstrained part of eq. 3.15). Requires R factorized in `ws`.

@@ -21,13 +21,22 @@ struct SlqSettings {
   scalar_t costTolerance = 1e-9;
   /// ... or when the largest feedforward update max_k ||l_k||_inf is below this.
   scalar_t feedforwardTolerance = 1e-8;
-  /// A rejected line search right after an accepted step with relative merit change below this
-  /// counts as converged (the O(dt) gap between the continuous backward pass and the discrete
-  /// rollout objective; see SlqSolver::solve).
-  scalar_t stallTolerance = 1e-4;
-  /// ... or with max ||l||_inf below this fraction of the first iteration's (the O(dt) residual
-  /// direction after the big steps are done).
-  scalar_t stallFeedforwardRatio = 0.1;
+  /// Discretization floor. The backward pass models the continuous problem (Riccati ODE), the
+  /// line search evaluates its RK4 / zero-order-hold transcription; their stationary points
+  /// differ by O(dt), so near the discrete optimum no step decreases the discrete merit although
+  /// the feedforward is not zero. A rejected line search counts as converged when the decrease
+  /// the LQ model predicts for the full step, the Newton decrement sum_k h_k l_k' R_k l_k, is
+  /// below floorTolerance * (1 + |merit|) (O(dt^2) at the floor). With a larger prediction the
+  /// model is wrong about the rollout: the step is recomputed with regularization.
+  scalar_t floorTolerance = 1e-4;
+  /// Levenberg-Marquardt on the input Hessian, R + rho diag(R) (cf. Tassa et al. 2012): after
+  /// a rejected line search that is not convergence, the backward pass on the same LQ model is
+  /// repeated with rho = minRegularization, x10, ... up to maxRegularization (then
+  /// LineSearchFailed). Every iteration starts with rho = 0, and convergence (cost change,
+  /// feedforward, floor) is only judged on unregularized passes: a regularized step is short by
+  /// construction.
+  scalar_t minRegularization = 1e-3;
+  scalar_t maxRegularization = 1e3;
   scalar_t minStepSize = 1e-4;  ///< line search: smallest alpha tried
   scalar_t backtrack = 0.5;     ///< line search: alpha <- backtrack * alpha
   /// Merit = rollout cost + equalityPenalty/2 * sum_k h_k ||g(x_k, u_k)||^2 (the projection
@@ -35,7 +44,7 @@ struct SlqSettings {
   scalar_t equalityPenalty = 100.0;
   /// Rollout divergence: any |x_i| above this aborts the rollout (status RolloutDiverged).
   scalar_t maxStateMagnitude = 1e8;
-  /// Riccati ODE: RK4 substeps per grid interval so that h_sub * ||A_closed-loop||_inf <= this.
+  /// Riccati ODE: adaptive RK4 steps with h_sub * ||A_closed-loop||_inf <= this (riccati_ode.h).
   scalar_t riccatiStepScale = 1.0;
 };
 
@@ -56,8 +65,13 @@ struct SlqIterationMetrics {
   scalar_t maxEqualityViolation = 0.0;
   scalar_t minSoftConstraint = 0.0;  ///< min h over soft inequalities along the rollout
   scalar_t maxFeedforward = 0.0;     ///< max_k ||l_k||_inf of the backward pass
-  scalar_t alpha = 0.0;              ///< accepted step (0: rejected)
-  int riccatiSubsteps = 0;           ///< total RK4 steps of the backward pass
+  /// -dJ/dalpha at alpha = 0 predicted by the LQ model (Newton decrement):
+  /// sum_k h_k l_k' R_k l_k in projected coordinates, R with the regularization.
+  scalar_t predictedDecrease = 0.0;
+  scalar_t regularization = 0.0;  ///< rho of the accepted (or last) backward pass
+  int regularizationRetries = 0;  ///< backward passes repeated with a larger rho
+  scalar_t alpha = 0.0;           ///< accepted step (0: rejected)
+  int riccatiSubsteps = 0;        ///< total RK4 steps of the backward pass
   scalar_t lqMs = 0.0, riccatiMs = 0.0, lineSearchMs = 0.0;
 };
 
@@ -134,18 +148,21 @@ class SlqSolver {
   void evaluateCost(Rollout& r);
   /// LQ model of node k around nominal_; false (with status/message) on failure.
   bool approximate(SlqStatus& status, std::string& message);
-  bool backwardPass(SlqStatus& status, std::string& message, int& substeps);
+  bool backwardPass(SlqStatus& status, std::string& message, scalar_t regularization,
+                    SlqIterationMetrics& metrics);
   void buildPolicy();
 
   std::shared_ptr<const OptimalControlProblem> problem_;
   SlqSettings settings_;
   const TargetTrajectories* targets_ = nullptr;
+  const ModeSchedule* modeSchedule_ = nullptr;
   std::vector<GridNode> grid_;
   Rollout nominal_, trial_;
   std::vector<NodeLqModel> nodes_;
   std::vector<ValueFunctionSample> value_;
   std::vector<matrix_t> gains_;
   std::vector<vector_t> feedforward_;
+  ScalarFunctionQuadraticApproximation regularizedCost_;
   matrix_t projectedGain_;
   vector_t projectedFeedforward_;
   DiscretizationWorkspace discretization_;
