@@ -5,7 +5,7 @@
 // thesis' "step and reach" task: lift LF and move the body front-left, outside the support
 // triangle RF-LH-RH. The cone is the perturbed cone (3.22) under the relaxed barrier (6.18),
 // PerturbedConeBarrierCost (exact p.s.d. Hessian; with the Gauss-Newton model of
-// RelaxedBarrierCost neither SLQ nor SQP converged on this problem within 50 iterations).
+// RelaxedBarrierCost the SLQ did not converge on this problem within 50 iterations).
 // Figures compared: the mean over the swing phase of max_j |K(F_z row, j)| per leg.
 
 #include <gtest/gtest.h>

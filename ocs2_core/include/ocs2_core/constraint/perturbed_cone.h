@@ -60,9 +60,9 @@ class PerturbedConeConstraint : public StateInputConstraint {
 /// exact Hessian sum_i B''(h_i) dh_i dh_i' + B'(h_i) d2h_i. Both parts are p.s.d. (B' < 0
 /// everywhere and h_eps is concave), so the exact model is as convex as the Gauss-Newton one
 /// of RelaxedBarrierCost (6.32), which drops B' d2h: the dropped part is the tangential
-/// curvature that keeps a step inside the cone's round boundary. Without it SLQ and SQP
-/// overshoot tangentially near the boundary and converge slowly (measured on the Fig. 3.5
-/// problem in test_slq_barrier_gains.cpp: no convergence in 50 iterations).
+/// curvature that keeps a step inside the cone's round boundary. Without it the SLQ did not
+/// converge within 50 iterations on the Fig. 3.5 problem of test_slq_barrier_gains.cpp (30
+/// iterations with it).
 class PerturbedConeBarrierCost : public StageCost {
  public:
   /// mu > 0 (barrier weight), delta > 0 (relaxation).
