@@ -61,7 +61,7 @@ class PerturbedConeConstraint : public StateInputConstraint {
 /// everywhere and h_eps is concave), so the exact model is as convex as the Gauss-Newton one
 /// of RelaxedBarrierCost (6.32), which drops B' d2h: the dropped part is the tangential
 /// curvature that keeps a step inside the cone's round boundary. Without it the SLQ did not
-/// converge within 50 iterations on the Fig. 3.5 problem of test_slq_barrier_gains.cpp (30
+/// converge within 50 iterations on the Fig. 3.5 problem of test_slq_barrier_gains.cpp (31
 /// iterations with it).
 class PerturbedConeBarrierCost : public StageCost {
  public:
