@@ -313,13 +313,20 @@ void SignedDistanceField::layerGradients(int k) {
     const float* vzLo = below + row;
     const float* vzHi = above + row;
     Eigen::Vector3f* g = gradients_.data() + layerSize * k + row;
-    for (int j = 0; j < ny; ++j) {
-      const int jLo = j > 0 ? j - 1 : j;
-      const int jHi = j + 1 < ny ? j + 1 : j;
-      const float factorY = jHi == jLo ? 0.0F : inverse / static_cast<float>(jHi - jLo);
-      g[j] = Eigen::Vector3f((vxHi[j] - vxLo[j]) * factorX, (v[jHi] - v[jLo]) * factorY,
-                             (vzHi[j] - vzLo[j]) * factorZ);
+    const auto store = [&](int j, float dy) {
+      g[j] = Eigen::Vector3f((vxHi[j] - vxLo[j]) * factorX, dy, (vzHi[j] - vzLo[j]) * factorZ);
+    };
+    if (ny < 2) {
+      store(0, 0.0F);
+      continue;
     }
+    // One-sided at j = 0 and j = ny - 1, central in between (no per-voxel border tests).
+    const float centralY = inverse / 2.0F;
+    store(0, (v[1] - v[0]) * inverse);
+    for (int j = 1; j + 1 < ny; ++j) {
+      store(j, (v[j + 1] - v[j - 1]) * centralY);
+    }
+    store(ny - 1, (v[ny - 1] - v[ny - 2]) * inverse);
   }
 }
 
