@@ -134,7 +134,8 @@ bool RiccatiSolver::factorizeStageClassical(const OcpQp& qp, int k) {
   auto Lxu = H.bottomLeftCorner(nx, nu);
   Lu.transpose().solveInPlace<Eigen::OnTheRight>(Lxu);  // Lxu = Hxu Lu^{-T}
   auto Hxx = H.bottomRightCorner(nx, nx);
-  Hxx.selfadjointView<Eigen::Lower>().rankUpdate(Lxu, -1.0);  // P_k = Hxx - Lxu Lxu'
+  if (nu > 0)  // (Eigen's rank update divides by its depth: SIGFPE at nu = 0, e.g. event nodes)
+    Hxx.selfadjointView<Eigen::Lower>().rankUpdate(Lxu, -1.0);  // P_k = Hxx - Lxu Lxu'
   P_[k] = Hxx.selfadjointView<Eigen::Lower>();
   pExplicit_[k] = 1;
   factorInH_[k] = 0;
