@@ -90,6 +90,49 @@ inline void edgeKernel(int mb, int nb, int p0, int p1, double alpha, const doubl
   }
 }
 
+/// One register block of C at (rest rows, nb <= kNb columns): the largest of 24/16/8/4 rows that
+/// fits, with nb = 4, 3, 2 or 1 columns (a projected input of 12 gives nu + nx = 60 = 2 x 24 + 8 +
+/// 4; 13..15 equality rows give column remainders). Only < 4 remaining rows take the generic
+/// edge kernel. Returns the rows done.
+template <int NB>
+inline int rowBlock(int rest, int p0, int p1, double alpha, const double* A, int lda,
+                    const double* B, long bsj, long bsp, double* C, int ldc, bool lowerB,
+                    bool overwrite) {
+  if (rest >= kMb) {
+    microKernel<kMb, NB>(p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+    return kMb;
+  }
+  if (rest >= 16) {
+    microKernel<16, NB>(p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+    return 16;
+  }
+  if (rest >= 8) {
+    microKernel<8, NB>(p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+    return 8;
+  }
+  if (rest >= 4) {
+    microKernel<4, NB>(p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+    return 4;
+  }
+  edgeKernel(rest, NB, p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+  return rest;
+}
+
+inline int registerBlock(int rest, int nb, int p0, int p1, double alpha, const double* A, int lda,
+                         const double* B, long bsj, long bsp, double* C, int ldc, bool lowerB,
+                         bool overwrite) {
+  switch (nb) {
+    case 4:
+      return rowBlock<4>(rest, p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+    case 3:
+      return rowBlock<3>(rest, p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+    case 2:
+      return rowBlock<2>(rest, p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+    default:
+      return rowBlock<1>(rest, p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+  }
+}
+
 /// C(m x n) += alpha * A(m x k) * b(:, :)' over columns, with a per-column-block start p0(j0).
 inline void blockLoop(int rowStart, int m, int n, int k, double alpha, const double* A, int lda,
                       const double* B, long bsj, long bsp, double* C, int ldc, bool lowerB,
@@ -101,15 +144,10 @@ inline void blockLoop(int rowStart, int m, int n, int k, double alpha, const dou
     // above the diagonal that this touches are documented as garbage).
     const int i0 = lowerC ? (j0 / kMb) * kMb : rowStart;
     const double* Bj = B + j0 * bsj;
-    for (int i = i0; i < m; i += kMb) {
-      const int mb = m - i < kMb ? m - i : kMb;
+    for (int i = i0; i < m;) {
       double* Cij = C + i + static_cast<long>(j0) * ldc;
-      const double* Ai = A + i;
-      if (mb == kMb && nb == kNb) {
-        microKernel<kMb, kNb>(p0, k, alpha, Ai, lda, Bj, bsj, bsp, Cij, ldc, lowerB, overwrite);
-      } else {
-        edgeKernel(mb, nb, p0, k, alpha, Ai, lda, Bj, bsj, bsp, Cij, ldc, lowerB, overwrite);
-      }
+      i += registerBlock(m - i, nb, p0, k, alpha, A + i, lda, Bj, bsj, bsp, Cij, ldc, lowerB,
+                         overwrite);
     }
   }
 }
@@ -148,13 +186,9 @@ int choleskyLower(int n, double* A, int lda, int firstSemidefinite) {
       const int i0 = (j0 / kMb) * kMb;
       double* panel = A + i0 + static_cast<long>(j0) * lda;
       const double* left = A + i0;
-      for (int i = 0; i < n - i0; i += kMb) {
-        const int mb = n - i0 - i < kMb ? n - i0 - i : kMb;
-        if (mb == kMb && nb == kNb) {
-          microKernel<kMb, kNb>(0, j0, -1.0, left + i, lda, A + j0, 1, lda, panel + i, lda);
-        } else {
-          edgeKernel(mb, nb, 0, j0, -1.0, left + i, lda, A + j0, 1, lda, panel + i, lda);
-        }
+      for (int i = 0; i < n - i0;) {
+        i += registerBlock(n - i0 - i, nb, 0, j0, -1.0, left + i, lda, A + j0, 1, lda, panel + i,
+                           lda, false, false);
       }
     }
     // Unblocked factorization of the panel.
