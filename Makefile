@@ -26,8 +26,10 @@ setup:
 build: setup
 	$(COLCON) build --event-handlers console_cohesion+ --cmake-args $(COLCON_CMAKE_ARGS)
 
+# ANYmal C on the stepping stones (rviz when DISPLAY is set, else headless lockstep); ends with a
+# summary (distance, steps, missteps, MPC timing). DEMO_DURATION [s of sim time], DEMO_SEED.
 demo: build
-	$(PMPC) model
+	PMPC_CACHE_DIR=$(PMPC_CACHE_DIR) scripts/demo.sh
 
 test: build
 	rm -rf build/perceptive_mpc/test_results

@@ -83,6 +83,15 @@ if(CATKIN_ENABLE_TESTING)
   set(PMPC_ROSTEST_DEPENDENCIES rostest_pmpc_nodes sim_node perception_node)
   add_rostest(test/ros/sim_node_rates.test DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES})
   add_rostest(test/ros/perception_node_rate.test DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES})
+  if(PMPC_ROS_HAVE_CONTROLLER)
+    add_rostest(test/ros/controller_node_rate.test
+                DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
+    # test/ros/stepping_stones_walk.test (lockstep, headless: >= 3 m without a fall in sim time)
+    # is DISABLED until LocomotionController walks in the simulator (LOOP-CTRL's walk test in
+    # test/control passing); enable it with:
+    #   add_rostest(test/ros/stepping_stones_walk.test
+    #               DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
+  endif()
 
   # Record + replay round trip: two suites sharing one bag, ordered by a CTest fixture.
   set(PMPC_ROSTEST_BAG ${CMAKE_CURRENT_BINARY_DIR}/rostest_bags/roundtrip.bag)

@@ -7,7 +7,7 @@
   <arg name="terrain" default="flat" doc="flat | stepping_stones | stairs | gaps | box | obstacle_course"/>
   <arg name="seed" default="0" doc="terrain seed (random stone displacements)"/>
   <arg name="mode" default="realtime" doc="sim_node mode: realtime | lockstep"/>
-  <arg name="stand_fallback" default="true" doc="joint-PD stand while no controller publishes joint_torques"/>
+  <arg name="stand_fallback" default="$(eval arg('mode') == 'realtime')" doc="joint-PD stand while no controller publishes joint_torques (default: in real time only; in lockstep the sim waits for the controller from the first tick)"/>
   <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second (0: as fast as possible)"/>
   <arg name="duration" default="0" doc="stop the simulation after this many simulated seconds (0: never)"/>
   <arg name="gait" default="trot" doc="gait of the controller: stance | trot | pace | dynamic_walk | static_walk | flying_trot | gallop"/>

@@ -132,7 +132,6 @@ class ControllerNode {
     jointNames_ = controller_->robot().description.jointNames;
     footNames_ = controller_->robot().description.footFrames;
 
-    torquePub_ = nh.advertise<sensor_msgs::JointState>("joint_torques", 10);
     planPub_ = nh.advertise<perceptive_mpc::MpcPlan>("mpc/plan", 2);
     markerPub_ = nh.advertise<visualization_msgs::MarkerArray>("mpc/markers", 2);
     contactMarkerPub_ = nh.advertise<visualization_msgs::MarkerArray>("mpc/contact_markers", 2);
@@ -148,10 +147,31 @@ class ControllerNode {
     jointSub_ = subscribeState<sensor_msgs::JointState>(nh, "joint_states", joints_);
     twistSub_ = nh.subscribe("cmd_vel", 1, &ControllerNode::onTwist, this);
     gaitSub_ = nh.subscribe("gait", 1, &ControllerNode::onGait, this);
-    // A command sent before sim_node had connected to joint_torques is lost; in lockstep the sim
-    // would then wait for it forever. Resend the last command while no newer state arrives.
-    resendTimer_ = nh.createWallTimer(ros::WallDuration(0.2), [this](const ros::WallTimerEvent&) {
-      if (lastCommand_ && (ros::WallTime::now() - lastCommandWall_).toSec() > 0.2) {
+    // joint_torques is advertised only once every state subscription is connected: a lockstep
+    // sim_node starts stepping when it sees this publisher, and each of its ticks must reach us.
+    connectTimer_ =
+        nh.createWallTimer(ros::WallDuration(0.01), [this, nh](const ros::WallTimerEvent&) {
+          if (torquePub_ || odomSub_.getNumPublishers() == 0 || imuSub_.getNumPublishers() == 0 ||
+              contactSub_.getNumPublishers() == 0 || jointSub_.getNumPublishers() == 0) {
+            return;
+          }
+          ros::NodeHandle handle(nh);
+          torquePub_ = handle.advertise<sensor_msgs::JointState>("joint_torques", 10);
+          connectTimer_.stop();
+        });
+    // Watchdog (lockstep must never stall): a command sent before sim_node had connected to
+    // joint_torques is lost, so resend the last one; a tick whose state stayed incomplete (a
+    // message lost while connecting) runs on the newest messages of each topic.
+    watchdogTimer_ = nh.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) {
+      // 1 s: far longer than the state messages of one tick ever lie apart.
+      if ((ros::WallTime::now() - lastStateWall_).toSec() < 1.0) {
+        return;
+      }
+      if (joints_ && joints_->header.stamp > lastTick_ && odometry_ && imu_ && contacts_) {
+        ++incompleteTicks_;
+        runTick(joints_->header.stamp);
+      } else if (lastCommand_ && torquePub_ &&
+                 (ros::WallTime::now() - lastCommandWall_).toSec() > 1.0) {
         torquePub_.publish(lastCommand_);
         ++resends_;
       }
@@ -179,6 +199,7 @@ class ControllerNode {
         topic, 10,
         [this, &slot](const typename Msg::ConstPtr& msg) {
           slot = msg;
+          lastStateWall_ = ros::WallTime::now();
           tryTick();
         },
         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
@@ -194,12 +215,31 @@ class ControllerNode {
         contacts_->header.stamp != stamp || stamp <= lastTick_) {
       return;
     }
+    runTick(stamp);
+  }
+
+  /// One tick answering the observation `stamp`; on a malformed state the last torques are held
+  /// (an unanswered observation would stall a lockstep simulation).
+  void runTick(const ros::Time& stamp) {
     lastTick_ = stamp;
     try {
       tick(stamp);
     } catch (const std::exception& error) {
       ++tickErrors_;
-      ROS_ERROR_THROTTLE(1.0, "controller_node: %s", error.what());
+      ROS_ERROR_THROTTLE(1.0, "controller_node: %s (holding the last torques)", error.what());
+      if (lastCommand_) {
+        sensor_msgs::JointState::Ptr hold(new sensor_msgs::JointState(*lastCommand_));
+        hold->header.stamp = stamp;
+        publishCommand(hold);
+      }
+    }
+  }
+
+  void publishCommand(const sensor_msgs::JointState::ConstPtr& command) {
+    lastCommand_ = command;
+    lastCommandWall_ = ros::WallTime::now();
+    if (torquePub_) {
+      torquePub_.publish(command);
     }
   }
 
@@ -253,9 +293,7 @@ class ControllerNode {
     command->header.stamp = stamp;
     command->name = jointNames_;
     command->effort.assign(torques.data(), torques.data() + torques.size());
-    torquePub_.publish(command);
-    lastCommand_ = command;
-    lastCommandWall_ = ros::WallTime::now();
+    publishCommand(command);
 
     std::array<Eigen::Vector3d, 4> feet;
     for (std::size_t leg = 0; leg < 4; ++leg) {
@@ -414,6 +452,7 @@ class ControllerNode {
     json["terrain_timeouts"] = terrainTimeouts_;
     json["tick_errors"] = tickErrors_;
     json["command_resends"] = resends_;
+    json["incomplete_ticks"] = incompleteTicks_;
     const std::string text = json.dump();
     ROS_INFO("controller_node summary: %s", text.c_str());
     if (!summaryFile_.empty()) {
@@ -462,10 +501,12 @@ class ControllerNode {
   long terrainTimeouts_ = 0;
   long tickErrors_ = 0;
   long resends_ = 0;
+  long incompleteTicks_ = 0;
+  ros::WallTime lastStateWall_;
 
   ros::Publisher torquePub_, planPub_, markerPub_, contactMarkerPub_;
   ros::Subscriber odomSub_, imuSub_, contactSub_, jointSub_, terrainSub_, twistSub_, gaitSub_;
-  ros::WallTimer resendTimer_;
+  ros::WallTimer connectTimer_, watchdogTimer_;
 };
 
 }  // namespace

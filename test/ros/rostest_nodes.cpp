@@ -24,6 +24,7 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/SetBool.h>
 #include <tf2_msgs/TFMessage.h>
+#include <Eigen/Geometry>
 
 #include "perceptive_mpc/FootContacts.h"
 #include "perceptive_mpc/SegmentedTerrain.h"
@@ -241,6 +242,89 @@ TEST(SimNode, LockstepPublishesEveryStreamAtItsRateInSimTime) {
 
   EXPECT_LT(worstTorqueEcho, 1e-9) << "joint_states.effort must echo the applied command";
   EXPECT_GT(lastBaseHeight, 0.4) << "the commanded joint PD should hold the robot up";
+}
+
+// ------------------------------------------------------------------------------ controller_node
+
+// sim_node in lockstep (no fallback) + controller_node in lockstep: the simulation only advances
+// on the controller's torques, so one simulated second past the first observation means 400
+// answers. Each observation stamp must be answered exactly once (a resend repeats the same
+// command) with finite torques for every joint by name.
+TEST(ControllerNode, AnswersEveryTickAt400HzOfSimTime) {
+  ros::NodeHandle nh;
+  const pmpc::model::RobotDescription robot = pmpc::model::loadRobotDescription();
+  StampLog observations;
+  std::map<std::int64_t, std::vector<double>> commands;  // by stamp
+  std::int64_t lastCommand = -1;
+  bool resendsRepeat = true;
+  bool allFinite = true;
+  bool namedJoints = true;
+  const std::uint32_t q = 2000;
+  ros::Subscriber states = nh.subscribe<sensor_msgs::JointState>(
+      "joint_states", q,
+      [&](const sensor_msgs::JointState::ConstPtr& m) { observations.add(m->header.stamp); });
+  ros::Subscriber torques = nh.subscribe<sensor_msgs::JointState>(
+      "joint_torques", q, [&](const sensor_msgs::JointState::ConstPtr& m) {
+        const std::int64_t stamp = ns(m->header.stamp);
+        namedJoints = namedJoints && m->name == robot.jointNames;
+        for (const double tau : m->effort) {
+          allFinite = allFinite && std::isfinite(tau);
+        }
+        const auto [it, fresh] = commands.emplace(stamp, m->effort);
+        if (!fresh) {
+          resendsRepeat = resendsRepeat && it->second == m->effort;
+        }
+        lastCommand = std::max(lastCommand, stamp);
+      });
+  ASSERT_TRUE(spinUntil([&] { return !observations.stamps.empty(); })) << "no joint_states";
+  const std::int64_t t0 = observations.stamps.front();
+  const std::int64_t t1 = t0 + 400 * kTickNs;
+  ASSERT_TRUE(spinUntil([&] { return lastCommand > t1 && observations.last() > t1; }))
+      << "controller stalled at " << lastCommand * 1e-9 << " s of sim time";
+
+  std::vector<std::int64_t> answered;
+  for (const auto& [stamp, effort] : commands) {
+    if (stamp >= t0 && stamp <= t1) {
+      answered.push_back(stamp);
+      EXPECT_EQ(effort.size(), robot.jointNames.size());
+    }
+  }
+  expectEveryStep(answered, t0, t1, kTickNs, "joint_torques");
+  expectEveryStep(observations.within(t0, t1), t0, t1, kTickNs, "joint_states");
+  EXPECT_TRUE(resendsRepeat) << "a resent command must equal the first one for its stamp";
+  EXPECT_TRUE(allFinite);
+  EXPECT_TRUE(namedJoints) << "torque commands name the joints in canonical order";
+}
+
+// stepping_stones.launch in lockstep, headless: the controller walks at least 3 m forward
+// (odom, sim time) without a fall (base below 0.2 m or tilted more than 1 rad) within 20 s.
+TEST(WalkRun, SteppingStonesThreeMetersWithoutFall) {
+  ros::NodeHandle nh;
+  bool started = false;
+  double x0 = 0.0, t0 = 0.0, distance = 0.0, simTime = 0.0;
+  bool fell = false;
+  double fallTime = 0.0;
+  ros::Subscriber odom =
+      nh.subscribe<nav_msgs::Odometry>("odom", 2000, [&](const nav_msgs::Odometry::ConstPtr& m) {
+        const auto& p = m->pose.pose;
+        if (!started) {
+          started = true;
+          x0 = p.position.x;
+          t0 = m->header.stamp.toSec();
+        }
+        simTime = m->header.stamp.toSec() - t0;
+        distance = p.position.x - x0;
+        const Eigen::Quaterniond q(p.orientation.w, p.orientation.x, p.orientation.y,
+                                   p.orientation.z);
+        const double tilt = std::acos(std::clamp(q.toRotationMatrix()(2, 2), -1.0, 1.0));
+        if (!fell && (p.position.z < 0.2 || tilt > 1.0)) {
+          fell = true;
+          fallTime = simTime;
+        }
+      });
+  ASSERT_TRUE(spinUntil([&] { return fell || distance >= 3.0 || simTime > 20.0; }));
+  EXPECT_FALSE(fell) << "fell after " << fallTime << " s of sim time, " << distance << " m";
+  EXPECT_GE(distance, 3.0) << "walked " << distance << " m in " << simTime << " s of sim time";
 }
 
 // ------------------------------------------------------------------------------ perception_node

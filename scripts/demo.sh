@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# `make demo`: ANYmal C crosses the stepping stones (stepping_stones.launch with controller_node),
+# with rviz when a display exists, headless otherwise, and prints a short summary at the end
+# (distance, steps, missteps, MPC timing) from the JSON controller_node writes on shutdown.
+#
+#   scripts/demo.sh                         # after `make build`
+#   DEMO_DURATION=30 DEMO_SEED=3 scripts/demo.sh
+#   DEMO_ARGS="gait:=dynamic_walk speed:=0.3" scripts/demo.sh
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+setup="${PMPC_SETUP:-$here/install/setup.bash}"
+cache="${PMPC_CACHE_DIR:-$HOME/.cache/perceptive_mpc}"
+duration="${DEMO_DURATION:-20}"  # [s of sim time]
+seed="${DEMO_SEED:-0}"
+port="${PMPC_ROS_PORT:-$((11411 + RANDOM % 500))}"
+summary="$(mktemp /tmp/pmpc_demo_summary.XXXXXX.json)"
+log() { echo "[demo] $*" >&2; }
+
+[[ -f "$setup" ]] || { log "no build at $setup: run 'make build'"; exit 1; }
+set +u
+# shellcheck disable=SC1090
+source "$setup"
+set -u
+export ROS_PACKAGE_PATH="${ROS_PACKAGE_PATH:-}:$cache/example-robot-data-6.0.0"
+export ROS_MASTER_URI="http://localhost:$port"
+
+controller=true
+if ! catkin_find --first-only perceptive_mpc controller_node > /dev/null 2>&1; then
+  # pmpc_control without LocomotionController: show the world with the robot standing.
+  controller=false
+  log "controller_node is not built: the robot only stands (sim_node's fallback)"
+fi
+if [[ -n "${DISPLAY:-}" || "$controller" == false ]]; then
+  # Watching: real time with rviz.
+  view=(rviz:="$([[ -n "${DISPLAY:-}" ]] && echo true || echo false)" mode:=realtime)
+  log "display '${DISPLAY:-}': real time, $duration s of sim time"
+else
+  # Headless: lockstep (deterministic, as fast as the machine allows).
+  view=(rviz:=false mode:=lockstep)
+  log "no display: headless lockstep run of $duration s of sim time"
+fi
+rc=0
+# shellcheck disable=SC2086
+roslaunch -p "$port" perceptive_mpc stepping_stones.launch controller:="$controller" seed:="$seed" \
+  duration:="$duration" summary_file:="$summary" "${view[@]}" ${DEMO_ARGS:-} || rc=$?
+
+if [[ "$controller" == false ]]; then
+  log "no controller, no walking summary (roslaunch exit $rc)"
+  exit "$rc"
+fi
+if [[ ! -s "$summary" ]]; then
+  log "controller_node wrote no summary (roslaunch exit $rc)"
+  exit 1
+fi
+/usr/bin/python3 - "$summary" << 'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+mpc = s.get("mpc_ms", {})
+print("demo summary: {d:.2f} m forward in {t:.1f} s of sim time, {st} steps, {ms} missteps "
+      "({ck} checked against their planned regions){fell}".format(
+          d=s["distance_m"], t=s["sim_time_s"], st=s["steps"], ms=s["missteps"],
+          ck=s["checked_steps"], fell=", FELL after %.1f s" % s["fall_time_s"] if s["fell"] else ""))
+print("MPC: {n} updates, {f} failed, {late} late; update median {med:.1f} ms, p99 {p99:.1f} ms, "
+      "max {mx:.1f} ms; WBC tick median {w:.2f} ms".format(
+          n=s["mpc_updates"], f=s["mpc_failures"], late=s["mpc_late"], med=mpc.get("median_ms", 0),
+          p99=mpc.get("p99_ms", 0), mx=mpc.get("max_ms", 0), w=s["tick_ms"].get("median_ms", 0)))
+print(json.dumps(s))
+PY
