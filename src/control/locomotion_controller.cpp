@@ -140,7 +140,9 @@ struct LocomotionController::Impl {
 
   /// Measured pmpc_model state (q = [p; euler; q_j], v = [v_B; omega_B; qd_j]) from `m`, with
   /// the estimator's base position / velocity when configured (`updateEstimator`: one KF tick).
-  void measuredState(const RobotMeasurement& m, bool updateEstimator, double dt);
+  /// `estimatorContacts`: feet the KF may take as stance (planned and measured).
+  void measuredState(const RobotMeasurement& m, bool updateEstimator, double dt,
+                     const std::array<bool, 4>& estimatorContacts = {{true, true, true, true}});
   void resetFromMeasurement(const RobotMeasurement& m, const LocomotionControllerSettings& s);
   void publishMpcState(double time, const Eigen::VectorXd& state,
                        const std::array<bool, 4>& initialContacts);
@@ -231,7 +233,8 @@ LocomotionController::Impl::Impl(const LocomotionControllerSettings& s)
 }
 
 void LocomotionController::Impl::measuredState(const RobotMeasurement& m, bool updateEstimator,
-                                               double dt) {
+                                               double dt,
+                                               const std::array<bool, 4>& estimatorContacts) {
   Eigen::Vector3d euler = model::eulerZyxFromRotation(m.baseRotation);
   euler[0] = unwrapNear(euler[0], previousYaw);
   Eigen::Vector3d position = m.basePosition;
@@ -240,7 +243,7 @@ void LocomotionController::Impl::measuredState(const RobotMeasurement& m, bool u
     jointPositionsDynamic = m.jointPositions;
     jointVelocitiesDynamic = m.jointVelocities;
     estimator.update(m.baseRotation, m.imuAngularVelocity, m.imuSpecificForce,
-                     jointPositionsDynamic, jointVelocitiesDynamic, m.footContacts, dt);
+                     jointPositionsDynamic, jointVelocitiesDynamic, estimatorContacts, dt);
     position = estimator.basePosition();
     velocityWorld = estimator.baseVelocity();
   }
@@ -531,10 +534,6 @@ void LocomotionController::Impl::tickImpl(const RobotMeasurement& m,
     counts.lastTickMode = TickMode::kInvalidMeasurement;
     return;  // the last torques are repeated
   }
-  measuredState(m, s.stateSource == StateSource::kKinematicEstimator, s.controlPeriod);
-  previousYaw = q[3];
-  updateDisturbance(s);
-
   const std::shared_ptr<const ocs2::Policy> policy = policyBuffer.latest();
   std::array<bool, 4> planned{{true, true, true, true}};
   std::array<double, 4> touchdown{{kInfinity, kInfinity, kInfinity, kInfinity}};
@@ -546,6 +545,15 @@ void LocomotionController::Impl::tickImpl(const RobotMeasurement& m,
       touchdown[l] = planned[l] ? 0.0 : timeToTouchdown(policy->modeSchedule, m.time, leg);
     }
   }
+  // A foot planned in swing may still touch (late lift-off, scuffing): it moves, so the
+  // estimator takes only feet that are planned AND measured in contact as stance feet.
+  std::array<bool, 4> stanceFeet{};
+  for (std::size_t leg = 0; leg < 4; ++leg) {
+    stanceFeet[leg] = planned[leg] && m.footContacts[leg];
+  }
+  measuredState(m, s.stateSource == StateSource::kKinematicEstimator, s.controlPeriod, stanceFeet);
+  previousYaw = q[3];
+  updateDisturbance(s);
   events = evaluateContactEvents(planned, m.footContacts, touchdown, s.contactEvents);
 
   const ExecutionStatus status =
@@ -568,7 +576,7 @@ void LocomotionController::Impl::tickImpl(const RobotMeasurement& m,
         kinematicsDone = true;
       }
       applyRegainMotion(model, data, robot->footFrames[static_cast<size_t>(leg)], leg, q, v,
-                        s.contactEvents.regainVelocity, reference);
+                        s.contactEvents.regainVelocity, reference, jacobian);
     }
     // The MPC plans from the state before this tick: [x(t); s(t)].
     publishMpcState(m.time, adapter.augmentedState(), events.mpcInitialContacts);
@@ -667,6 +675,9 @@ const wbc::WbcSolution& LocomotionController::lastWbcSolution() const {
 }
 const locomotion::Vector24d& LocomotionController::lastExecutedInput() const {
   return impl_->adapter.executedInput();
+}
+const locomotion::Vector24d& LocomotionController::lastPlannedState() const {
+  return impl_->adapter.plannedState();
 }
 const ContactEventOutcome& LocomotionController::lastContactEvents() const {
   return impl_->events;

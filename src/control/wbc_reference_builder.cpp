@@ -33,10 +33,18 @@ wbc::WbcReference makeWbcReference(const model::TorsoModel& torso, const wbc::Ve
 void applyRegainMotion(const model::Model& model, const model::Data& data, int footFrame, int leg,
                        const wbc::Vector18d& q, const wbc::Vector18d& v, double downwardSpeed,
                        wbc::WbcReference& reference) {
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(6, model.nv());
+  applyRegainMotion(model, data, footFrame, leg, q, v, downwardSpeed, reference, jacobian);
+}
+
+void applyRegainMotion(const model::Model& model, const model::Data& data, int footFrame, int leg,
+                       const wbc::Vector18d& q, const wbc::Vector18d& v, double downwardSpeed,
+                       wbc::WbcReference& reference,
+                       Eigen::Matrix<double, 6, Eigen::Dynamic>& jacobian) {
   if (leg < 0 || leg > 3) {
     throw std::invalid_argument("applyRegainMotion: leg must be 0..3");
   }
-  Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(6, model.nv());
+  jacobian.resize(6, model.nv());
   model::frameJacobian(model, data, footFrame, jacobian);
   const int column = 6 + 3 * leg;
   const Eigen::Matrix3d legJacobian = jacobian.block<3, 3>(0, column);

@@ -7,40 +7,22 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
-#include "perceptive_mpc/control/locomotion_controller.h"
-#include "perceptive_mpc/model/euler_zyx.h"
-#include "pmpc_sim/anymal_sim.h"
-#include "pmpc_sim/sim_config_loader.h"
-#include "pmpc_sim/terrain_generators.h"
+#include "closed_loop_fixture.h"
 
 namespace pmpc::control {
 namespace {
 
-/// Ground-truth measurement from the simulator's exact state (pmpc_model coordinates).
-RobotMeasurement groundTruth(const sim::Observation& obs) {
-  RobotMeasurement m;
-  m.time = obs.time;
-  m.basePosition = obs.q.head<3>();
-  m.baseRotation = model::rotationFromEulerZyx(obs.q.segment<3>(3));
-  m.baseLinearVelocityWorld = m.baseRotation * obs.v.head<3>();
-  m.baseAngularVelocityWorld = m.baseRotation * obs.v.segment<3>(3);
-  m.jointPositions = obs.q.tail<12>();
-  m.jointVelocities = obs.v.tail<12>();
-  for (std::size_t i = 0; i < 4; ++i) {
-    m.footContacts[i] = obs.feet[i].inContact;
-  }
-  m.imuAngularVelocity = obs.imuAngularVelocity;
-  m.imuSpecificForce = obs.imuSpecificForce;
-  return m;
-}
+using testing::groundTruth;
 
 struct Phase {
   double duration;  ///< [s]
@@ -57,8 +39,11 @@ struct WalkResult {
   double minBaseHeight = 1e9;
   double maxTilt = 0.0;  ///< max |roll|, |pitch| [rad]
   long mpcFailuresAfterFirstSecond = 0;
-  double maxFootForce = 0.0;        ///< simulator, largest |F| of one foot [N]
-  double maxTangentialRatio = 0.0;  ///< |F_t| / F_z of feet in contact with F_z > 20 N
+  double maxFootForce = 0.0;  ///< simulator, largest |F| of one foot [N]
+  /// Stance samples: planned and measured contact with F_z > 50 N, after the first 0.5 s.
+  long stanceSamples = 0;
+  long outsideFrictionCone = 0;         ///< of those, |F_t| > 0.7 F_z (the simulation's mu)
+  double meanVerticalForceError = 0.0;  ///< |F_z sim - F_z WBC reference| over them [N]
   double meanTotalVerticalForce = 0.0;
   long swingTicks = 0;  ///< foot-ticks the plan had a foot in swing
   long swingFootInContactTicks = 0;
@@ -66,17 +51,13 @@ struct WalkResult {
   double simulatedSeconds = 0.0;
 };
 
-WalkResult walk(const std::vector<Phase>& phases, const std::string& logPath) {
-  const sim::RobotSetup robot = sim::loadRobotSetup();
-  sim::SimSettings simSettings = sim::loadSimSettings();
-  simSettings.sim.depthSensors.clear();  // perfect terrain: no perception in the loop
-  auto world = sim::makeSimWorld(robot, sim::makeFlat(), simSettings.sim);
-  const double weight = robot.model.totalMass() * 9.81;
-  sim::touchdownConfiguration(*world, robot, Eigen::Vector2d::Zero(),
-                              0.25 * weight / simSettings.sim.ground.kp);
-
-  LocomotionControllerSettings settings = loadLocomotionControllerSettings();
-  settings.controlPeriod = simSettings.sim.controlPeriod;
+WalkResult walk(const std::vector<Phase>& phases, const std::string& logPath,
+                const std::string& ground = "hard",
+                StateSource source = StateSource::kGroundTruth) {
+  testing::StandingWorld setup = testing::makeStandingWorld(ground);
+  setup.controllerSettings.stateSource = source;
+  sim::SimWorld* world = setup.world.get();
+  const LocomotionControllerSettings& settings = setup.controllerSettings;
   LocomotionController controller(settings);
   controller.reset(groundTruth(world->observation()));
 
@@ -85,13 +66,14 @@ WalkResult walk(const std::vector<Phase>& phases, const std::string& logPath) {
     log.open(logPath);
     log << "t,x,y,z,yaw,pitch,roll,vx,vy,vz,plan_LF,plan_RF,plan_LH,plan_RH,meas_LF,meas_RF,"
            "meas_LH,meas_RH,fz_LF,fz_RF,fz_LH,fz_RH,ref_fz_LF,ref_fz_RF,ref_fz_LH,ref_fz_RH,"
-           "mode,max_torque,mpc_failures\n";
+           "mode,max_torque,mpc_failures,ft_LF,ft_RF,ft_LH,ft_RH,plan_x,plan_z,plan_vx_base,"
+           "vx_base\n";
   }
   WalkResult result;
   result.startX = world->observation().q[0];
-  double phaseStart = 0.0;
   double lastPhaseStartX = result.startX;
   double totalVerticalForce = 0.0;
+  double forceError = 0.0;
   long forceSamples = 0;
   long failuresAtOneSecond = -1;
   const int ticksPerSecond = static_cast<int>(std::lround(1.0 / settings.controlPeriod));
@@ -131,9 +113,10 @@ WalkResult walk(const std::vector<Phase>& phases, const std::string& logPath) {
         const Eigen::Vector3d& f = next.feet[i].force;
         totalFz += f.z();
         result.maxFootForce = std::max(result.maxFootForce, f.norm());
-        if (next.feet[i].inContact && f.z() > 20.0) {
-          result.maxTangentialRatio =
-              std::max(result.maxTangentialRatio, f.head<2>().norm() / f.z());
+        if (planned[i] && next.feet[i].inContact && f.z() > 50.0 && t > 0.5) {
+          ++result.stanceSamples;
+          result.outsideFrictionCone += f.head<2>().norm() > 0.7 * f.z() ? 1 : 0;
+          forceError += std::abs(f.z() - controller.lastReference().contactForces[3 * i + 2]);
         }
         if (!planned[i] && t > 0.5) {
           ++result.swingTicks;
@@ -157,7 +140,12 @@ WalkResult walk(const std::vector<Phase>& phases, const std::string& logPath) {
         for (int i = 0; i < 4; ++i)
           log << ',' << ref.contactForces[3 * i + 2];
         log << ',' << toString(s.lastTickMode) << ',' << torques.cwiseAbs().maxCoeff() << ','
-            << s.mpcFailures << '\n';
+            << s.mpcFailures;
+        for (std::size_t i = 0; i < 4; ++i)
+          log << ',' << next.feet[i].force.head<2>().norm();
+        const locomotion::Vector24d& planned24 = controller.lastPlannedState();
+        log << ',' << planned24[3] << ',' << planned24[5] << ',' << planned24[9] << ',' << obs.v[0]
+            << '\n';
       }
       if ((k + 1) % ticksPerSecond == 0) {
         std::printf("t %.2f x %.3f z %.3f roll %.3f pitch %.3f mpc failures %ld (%s)\n", t,
@@ -168,7 +156,6 @@ WalkResult walk(const std::vector<Phase>& phases, const std::string& logPath) {
         break;
       }
     }
-    phaseStart += phase.duration;
     if (result.fell) {
       break;
     }
@@ -176,11 +163,10 @@ WalkResult walk(const std::vector<Phase>& phases, const std::string& logPath) {
   result.stats = controller.statistics();
   result.distanceInLastPhase = world->observation().q[0] - lastPhaseStartX;
   result.meanTotalVerticalForce = totalVerticalForce / std::max<long>(1, forceSamples);
+  result.meanVerticalForceError = forceError / std::max<long>(1, result.stanceSamples);
   result.mpcFailuresAfterFirstSecond =
       result.stats.mpcFailures - std::max<long>(0, failuresAtOneSecond);
   result.simulatedSeconds = world->observation().time;
-  (void)phaseStart;
-  (void)weight;
   return result;
 }
 
@@ -193,14 +179,16 @@ void printResult(const char* name, const WalkResult& r) {
   const ControllerStatistics& s = r.stats;
   std::printf(
       "%s: fell %d (at %.2f s), last-phase distance %.3f m, max lateral %.3f m, min z %.3f m, "
-      "max tilt %.3f rad, mean sum Fz %.1f N, max |F| %.1f N, max |Ft|/Fz %.2f, swing feet in "
-      "contact %ld/%ld\n  mpc updates %ld failures %ld (after 1 s: %ld), policy ticks %ld, hold "
+      "max tilt %.3f rad, mean sum Fz %.1f N, max |F| %.1f N, stance |Ft| > 0.7 Fz %ld/%ld, mean "
+      "|Fz - Fz_ref| %.1f N, swing feet in contact %ld/%ld\n  mpc updates %ld failures %ld (after "
+      "1 s: %ld), policy ticks %ld, hold "
       "%ld/%ld, wbc failures %ld, regain %ld early %ld ignored %ld\n  mpc total %.2f/%.2f ms, "
       "tick %.3f/%.3f ms, wbc %.3f/%.3f ms (median/p99)\n",
       name, r.fell, r.fellAt, r.distanceInLastPhase, r.maxLateral, r.minBaseHeight, r.maxTilt,
-      r.meanTotalVerticalForce, r.maxFootForce, r.maxTangentialRatio, r.swingFootInContactTicks,
-      r.swingTicks, s.mpcUpdates, s.mpcFailures, r.mpcFailuresAfterFirstSecond, s.policyTicks,
-      s.noPolicyTicks, s.stalePolicyTicks, s.wbcFailures, s.regainContactTicks, s.earlyContactTicks,
+      r.meanTotalVerticalForce, r.maxFootForce, r.outsideFrictionCone, r.stanceSamples,
+      r.meanVerticalForceError, r.swingFootInContactTicks, r.swingTicks, s.mpcUpdates,
+      s.mpcFailures, r.mpcFailuresAfterFirstSecond, s.policyTicks, s.noPolicyTicks,
+      s.stalePolicyTicks, s.wbcFailures, s.regainContactTicks, s.earlyContactTicks,
       s.ignoredContactTicks, s.mpcTotal.medianMs, s.mpcTotal.p99Ms, s.tick.medianMs, s.tick.p99Ms,
       s.wbc.medianMs, s.wbc.p99Ms);
 }
@@ -212,6 +200,107 @@ TEST(LocomotionControllerWalk, StandsWithTheMpc) {
   EXPECT_EQ(r.stats.mpcFailures, 0);
   EXPECT_LT(r.maxLateral, 0.02);
   EXPECT_GT(r.minBaseHeight, 0.5);
+}
+
+// Real-time mode: the MPC runs in its own thread as fast as it can, the control loop steps the
+// simulation without ever waiting for it. Whatever the interleaving (machine load decides it),
+// tick() must keep producing finite torques from the latest policy or the stance hold, and the
+// robot must keep standing. (Also the test to run under -fsanitize=thread.)
+TEST(LocomotionControllerWalk, RealTimeMpcThreadNeverBlocksTheTick) {
+  testing::StandingWorld setup = testing::makeStandingWorld();
+  sim::SimWorld* world = setup.world.get();
+  LocomotionControllerSettings settings = setup.controllerSettings;
+  settings.mpc.threads = 1;
+  LocomotionController controller(settings);
+  controller.reset(groundTruth(world->observation()));
+  std::atomic<bool> stop{false};
+  std::atomic<long> published{0};
+  std::thread mpcThread([&] {
+    while (!stop.load()) {
+      published += controller.mpcUpdate() ? 1 : 0;
+    }
+  });
+  bool finite = true;
+  double minHeight = 1e9;
+  // Until the MPC thread has published a few policies (bounded: 8 s of simulated time).
+  for (int k = 0; k < 3200 && (k < 400 || published.load() < 3); ++k) {
+    const Vector12d torques = controller.tick(groundTruth(world->observation()));
+    finite = finite && torques.allFinite();
+    const Eigen::VectorXd tau = torques;
+    minHeight = std::min(minHeight, world->step(tau).q[2]);
+  }
+  stop = true;
+  mpcThread.join();
+  const ControllerStatistics s = controller.statistics();
+  std::printf(
+      "real time: %ld ticks (%ld policy, %ld no policy, %ld stale), %ld MPC updates, "
+      "min z %.3f m\n",
+      s.ticks, s.policyTicks, s.noPolicyTicks, s.stalePolicyTicks, s.mpcUpdates, minHeight);
+  EXPECT_TRUE(finite);
+  EXPECT_EQ(s.tickExceptions, 0);
+  EXPECT_EQ(s.mpcExceptions, 0);
+  EXPECT_GE(published.load(), 3);
+  // Ticks after the first hand-over saw a policy (executed it, or found it stale because this
+  // loop runs faster than real time).
+  EXPECT_GT(s.policyTicks + s.stalePolicyTicks, 0);
+  EXPECT_GT(minHeight, 0.5);
+  EXPECT_EQ(s.ticks, s.policyTicks + s.noPolicyTicks + s.stalePolicyTicks);
+}
+
+TEST(LocomotionControllerWalk, TrotsInPlaceThenWalksForward) {
+  const double speed = 0.5, walkDuration = 4.0;
+  const WalkResult r = walk(
+      {{0.5, "stance", 0.0}, {2.0, "trot", 0.0}, {walkDuration, "trot", speed}}, logPath("trot"));
+  printResult("trot", r);
+  EXPECT_FALSE(r.fell) << "fell at " << r.fellAt << " s";
+  EXPECT_GT(r.minBaseHeight, 0.3);
+  EXPECT_LT(r.maxTilt, M_PI / 3);
+  // The reference accelerates at 1 m/s^2 (0.5 s to full speed): the commanded distance is
+  // speed * (duration - 0.25 s).
+  const double commanded = speed * (walkDuration - 0.25);
+  EXPECT_NEAR(r.distanceInLastPhase, commanded, 0.2 * commanded);
+  EXPECT_EQ(r.mpcFailuresAfterFirstSecond, 0);
+  EXPECT_EQ(r.stats.wbcFailures, 0);
+  EXPECT_EQ(r.stats.stalePolicyTicks, 0);
+  // Contact forces (simulator): the weight is carried on average, no foot sees more than
+  // 1.5 m g (touchdown impacts included), stance feet stay inside the friction cone (mu 0.7;
+  // a few touchdown/lift-off transients excepted) and push what the MPC/WBC asked for.
+  const double weight = 52.13 * 9.81;
+  EXPECT_NEAR(r.meanTotalVerticalForce, weight, 0.05 * weight);
+  EXPECT_LT(r.maxFootForce, 1.5 * weight);
+  EXPECT_GT(r.stanceSamples, 1000);
+  EXPECT_LT(r.outsideFrictionCone, 0.01 * r.stanceSamples);
+  EXPECT_LT(r.meanVerticalForceError, 0.15 * 0.5 * weight);
+  // Feet planned in swing are off the ground most of the time.
+  EXPECT_LT(r.swingFootInContactTicks, 0.2 * r.swingTicks);
+}
+
+// Soft ground (thesis Table 2.1: kp 1e4 N/m, ~13 mm static sink) and the kinematics + IMU
+// estimator instead of the simulator's base state: shorter runs, same criteria.
+// DISABLED: both still fall during the first walking cycles (soft: the MPC plan diverges at
+// ~2.7 s after late lift-offs from the sunk feet; estimator: the base velocity estimate jumps at
+// touchdown impacts by ~0.4 m/s and the plan follows it). Open work of issue 9; run with
+// --gtest_also_run_disabled_tests.
+void expectWalks(const WalkResult& r, double speed, double walkDuration) {
+  EXPECT_FALSE(r.fell) << "fell at " << r.fellAt << " s";
+  const double commanded = speed * (walkDuration - 0.25);
+  EXPECT_NEAR(r.distanceInLastPhase, commanded, 0.2 * commanded);
+  EXPECT_EQ(r.mpcFailuresAfterFirstSecond, 0);
+  EXPECT_EQ(r.stats.stalePolicyTicks, 0);
+}
+
+TEST(LocomotionControllerWalk, DISABLED_TrotsOnSoftGround) {
+  const WalkResult r =
+      walk({{0.5, "stance", 0.0}, {1.0, "trot", 0.0}, {2.5, "trot", 0.5}}, logPath("soft"), "soft");
+  printResult("soft", r);
+  expectWalks(r, 0.5, 2.5);
+}
+
+TEST(LocomotionControllerWalk, DISABLED_TrotsWithTheKinematicEstimator) {
+  const WalkResult r = walk({{0.5, "stance", 0.0}, {1.0, "trot", 0.0}, {2.5, "trot", 0.5}},
+                            logPath("estimator"), "hard", StateSource::kKinematicEstimator);
+  printResult("estimator", r);
+  expectWalks(r, 0.5, 2.5);
 }
 
 }  // namespace

@@ -179,6 +179,8 @@ class LocomotionController {
   const wbc::WbcReference& lastReference() const;
   const wbc::WbcSolution& lastWbcSolution() const;
   const locomotion::Vector24d& lastExecutedInput() const;
+  /// x*(t) of the policy at the last tick (thesis order, 24; unchanged while holding).
+  const locomotion::Vector24d& lastPlannedState() const;
   const ContactEventOutcome& lastContactEvents() const;
   /// The 48-state the MPC plans from: [x measured (thesis order); s executed filter state].
   Eigen::VectorXd mpcState() const;

@@ -34,6 +34,11 @@ wbc::WbcReference makeWbcReference(const model::TorsoModel& torso, const wbc::Ve
 void applyRegainMotion(const model::Model& model, const model::Data& data, int footFrame, int leg,
                        const wbc::Vector18d& q, const wbc::Vector18d& v, double downwardSpeed,
                        wbc::WbcReference& reference);
+/// The same with caller-owned Jacobian scratch (6 x nv): no allocation (400 Hz loop).
+void applyRegainMotion(const model::Model& model, const model::Data& data, int footFrame, int leg,
+                       const wbc::Vector18d& q, const wbc::Vector18d& v, double downwardSpeed,
+                       wbc::WbcReference& reference,
+                       Eigen::Matrix<double, 6, Eigen::Dynamic>& jacobian);
 
 /// (qd*(t + dt) - qd*(t)) / dt, the feed-forward joint acceleration.
 wbc::Vector12d jointAccelerationFeedForward(const wbc::Vector12d& velocityNow,
