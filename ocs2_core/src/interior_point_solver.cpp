@@ -5,9 +5,15 @@
 #include <limits>
 #include <string>
 
+#include "kernels/dense_kernels.h"
+
 namespace ocs2 {
 
 namespace {
+int ld(const matrix_t& m) {
+  return static_cast<int>(m.outerStride());
+}
+
 /// Mean complementarity s'z / m of the iterate (s, z) + alpha (ds, dz).
 scalar_t complementarityAfterStep(const std::vector<vector_t>& s, const std::vector<vector_t>& z,
                                   const std::vector<vector_t>& ds, const std::vector<vector_t>& dz,
@@ -24,6 +30,7 @@ void InteriorPointSolver::resize(const OcpQpDims& dims, InteriorPointSettings se
   settings_ = settings;
   dims_ = dims;
   riccati_.resize(dims);
+  riccati_.enableDynamicsCache();
   newton_.resize(dims);
   trial_.resize(dims);
   const int N = dims.horizon();
@@ -125,7 +132,10 @@ QpStatus InteriorPointSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {
   newton_.x0 = qp.x0;
 
   // Start from the unconstrained optimum (dynamics feasible); s = max(c(w0), 1), z = 1.
+  // This first factorization transposes and caches the dynamics, later ones reuse them.
+  riccati_.setDynamicsUnchanged(false);
   status = riccati_.solve(newton_, sol);
+  riccati_.setDynamicsUnchanged(true);
   if (!status.success || totalRows_ == 0) {
     return status;
   }
@@ -266,20 +276,25 @@ scalar_t InteriorPointSolver::computeResiduals(const OcpQp& qp, const OcpQpSolut
     const OcpQpStage& st = qp.stages[k];
     vector_t& rdx = rdx_[k];
     vector_t& rdu = rdu_[k];
+    const int nx = dims_.nx[k];
+    const int nu = dims_.nu[k];
+    // Matrix-vector products on the native kernels (this pass reads every stage's matrices).
     rdx = st.q - sol.lambda[k];
-    rdx.noalias() += st.Q * sol.x[k];
+    kernels::gemvN(nx, nx, 1.0, st.Q.data(), ld(st.Q), sol.x[k].data(), rdx.data(), false);
     rdu = st.r;
-    if (dims_.nu[k] > 0) {
-      rdx.noalias() += st.S.transpose() * sol.u[k];
-      rdu.noalias() += st.R * sol.u[k];
-      rdu.noalias() += st.S * sol.x[k];
+    if (nu > 0) {
+      kernels::gemvT(nu, nx, 1.0, st.S.data(), ld(st.S), sol.u[k].data(), rdx.data(), false);
+      kernels::gemvN(nu, nu, 1.0, st.R.data(), ld(st.R), sol.u[k].data(), rdu.data(), false);
+      kernels::gemvN(nu, nx, 1.0, st.S.data(), ld(st.S), sol.x[k].data(), rdu.data(), false);
     }
     if (k < N) {
-      rdx.noalias() += st.A.transpose() * sol.lambda[k + 1];
-      rdu.noalias() += st.B.transpose() * sol.lambda[k + 1];
+      const int nxNext = dims_.nx[k + 1];
+      const double* lambdaNext = sol.lambda[k + 1].data();
+      kernels::gemvT(nxNext, nx, 1.0, st.A.data(), ld(st.A), lambdaNext, rdx.data(), false);
+      kernels::gemvT(nxNext, nu, 1.0, st.B.data(), ld(st.B), lambdaNext, rdu.data(), false);
       rb_[k] = st.b - sol.x[k + 1];
-      rb_[k].noalias() += st.A * sol.x[k];
-      rb_[k].noalias() += st.B * sol.u[k];
+      kernels::gemvN(nxNext, nx, 1.0, st.A.data(), ld(st.A), sol.x[k].data(), rb_[k].data(), false);
+      kernels::gemvN(nxNext, nu, 1.0, st.B.data(), ld(st.B), sol.u[k].data(), rb_[k].data(), false);
       res = std::max(res, rb_[k].lpNorm<Eigen::Infinity>());
     }
     if (dims_.nc[k] > 0) {

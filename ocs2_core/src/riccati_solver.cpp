@@ -64,6 +64,9 @@ void RiccatiSolver::resize(const OcpQpDims& dims) {
     maxNxu = std::max(maxNxu, nu + nx);
   }
   BAt_.setZero(maxNxu, maxNx);
+  if (!BAtStage_.empty()) {
+    enableDynamicsCache();
+  }
   N_.setZero(maxNxu, maxNx);
   PBA_.setZero(maxNx, maxNxu);
   HupdateTmp_.setZero(maxNxu, maxNxu);
@@ -86,6 +89,16 @@ QpStatus RiccatiSolver::solve(const OcpQp& qp, OcpQpSolution& solution) {
 
 QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
   return factorize(qp, false);
+}
+
+void RiccatiSolver::enableDynamicsCache() {
+  const int N = dims_.horizon();
+  BAtStage_.resize(N + 1);
+  BAtValid_.assign(N + 1, 0);
+  for (int k = 0; k < N; ++k) {
+    BAtStage_[k].setZero(dims_.nu[k] + dims_.nx[k], dims_.nx[k + 1]);
+  }
+  dynamicsUnchanged_ = false;
 }
 
 void RiccatiSolver::fillStageCost(const OcpQpStage& stage, int k) {
@@ -164,23 +177,31 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp, bool withVectors) {
     const int nxu = nu + nx;
     matrix_t& H = H_[k];
     bool ok = false;
-    bool haveBAt = false;
+    const matrix_t* haveBAt = nullptr;
     if (sqrtValid_[k + 1]) {
       // Square-root step: N = [B A]' L_{k+1}, H = cost + N N', one Cholesky of H gives
       // Lu, Lxu and L_k (the trailing block is chol(P_k)).
-      auto BAt = BAt_.topLeftCorner(nxu, nxNext);
-      const int ldBAt = static_cast<int>(BAt_.outerStride());
-      if (nu > 0) {
-        kernels::transposeCopy(nxNext, nu, stage.B.data(), static_cast<int>(stage.B.outerStride()),
-                               BAt.data(), ldBAt);
+      // [B A]' per stage when cached (interior point: the dynamics do not change between its
+      // iterations), else in one scratch.
+      matrix_t& BAtStore = BAtStage_.empty() ? BAt_ : BAtStage_[k];
+      auto BAt = BAtStore.topLeftCorner(nxu, nxNext);
+      const int ldBAt = static_cast<int>(BAtStore.outerStride());
+      if (!(dynamicsUnchanged_ && !BAtStage_.empty() && BAtValid_[k])) {
+        if (nu > 0) {
+          kernels::transposeCopy(nxNext, nu, stage.B.data(),
+                                 static_cast<int>(stage.B.outerStride()), BAt.data(), ldBAt);
+        }
+        kernels::transposeCopy(nxNext, nx, stage.A.data(), static_cast<int>(stage.A.outerStride()),
+                               BAt.data() + nu, ldBAt);
+        if (!BAtStage_.empty()) {
+          BAtValid_[k] = 1;
+        }
       }
-      kernels::transposeCopy(nxNext, nx, stage.A.data(), static_cast<int>(stage.A.outerStride()),
-                             BAt.data() + nu, ldBAt);
-      haveBAt = true;
+      haveBAt = &BAtStore;
       auto Nm = N_.topLeftCorner(nxu, nxNext);
       const Eigen::Ref<const matrix_t> Lnext = lowerFactor(k + 1);
-      kernels::gemmNN(nxu, nxNext, nxNext, 1.0, BAt.data(), static_cast<int>(BAt_.outerStride()),
-                      Lnext.data(), static_cast<int>(Lnext.outerStride()), Nm.data(),
+      kernels::gemmNN(nxu, nxNext, nxNext, 1.0, BAt.data(), ldBAt, Lnext.data(),
+                      static_cast<int>(Lnext.outerStride()), Nm.data(),
                       static_cast<int>(N_.outerStride()), true, true);
       fillStageCost(stage, k);
       kernels::syrkLowerNT(nxu, nxNext, 1.0, Nm.data(), static_cast<int>(N_.outerStride()),
@@ -215,7 +236,7 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp, bool withVectors) {
   return status;
 }
 
-void RiccatiSolver::backwardVectorStep(const OcpQpStage& stage, int k, bool haveBAt) {
+void RiccatiSolver::backwardVectorStep(const OcpQpStage& stage, int k, const matrix_t* haveBAt) {
   // Matrix-vector work on raw storage with the native kernels (the vector sweeps are bound by
   // reading A, B and the factors; the kernels read each once at the host's vector width).
   const int nx = dims_.nx[k];
@@ -239,7 +260,7 @@ void RiccatiSolver::backwardVectorStep(const OcpQpStage& stage, int k, bool have
   gu_.segment(nu, nx) = stage.q;
   if (haveBAt) {
     // Still in cache from the factorization.
-    kernels::gemvN(nu + nx, nxNext, 1.0, BAt_.data(), ld(BAt_), t, g, false);
+    kernels::gemvN(nu + nx, nxNext, 1.0, haveBAt->data(), ld(*haveBAt), t, g, false);
   } else {
     kernels::gemvT(nxNext, nu, 1.0, stage.B.data(), ld(stage.B), t, g, false);
     kernels::gemvT(nxNext, nx, 1.0, stage.A.data(), ld(stage.A), t, g + nu, false);
@@ -287,7 +308,7 @@ void RiccatiSolver::backSubstitute(const OcpQp& qp, OcpQpSolution& solution) {
   const int N = dims_.horizon();
   p_[N] = qp.stages[N].q;
   for (int k = N - 1; k >= 0; --k) {
-    backwardVectorStep(qp.stages[k], k, false);
+    backwardVectorStep(qp.stages[k], k, nullptr);
   }
   forwardPass(qp, solution);
 }

@@ -41,6 +41,13 @@ class RiccatiSolver {
   /// lambda of `solution`, and the feedforward and value-gradient terms.
   void backSubstitute(const OcpQp& qp, OcpQpSolution& solution);
 
+  /// Keep [B_k A_k]' of every stage (allocated here, once per size): after
+  /// setDynamicsUnchanged(true), factorizations reuse them instead of transposing the dynamics
+  /// again (the interior point factorizes Newton systems with the same A, B every iteration).
+  void enableDynamicsCache();
+  /// Promise that A, B are those of the previous factorization (only with the cache enabled).
+  void setDynamicsUnchanged(bool unchanged) { dynamicsUnchanged_ = unchanged; }
+
   /// Results of the last solve: u_k = K_k x_k + k_k, V_k(x) = 1/2 x'P_k x + p_k'x + const.
   /// K_k and P_k are formed on first request after a factorization (the solve itself only needs
   /// the Cholesky factors), so a caller that does not ask for them does not pay for them.
@@ -55,8 +62,8 @@ class RiccatiSolver {
   bool factorizeStageClassical(const OcpQp& qp, int k);
   /// Matrix sweep; withVectors: also the vector sweep (p_k, k_k) stage by stage (solve()).
   QpStatus factorize(const OcpQp& qp, bool withVectors);
-  /// p_k and k_k from p_{k+1}; haveBAt: BAt_ holds [B_k A_k]' (square-root step just done).
-  void backwardVectorStep(const OcpQpStage& stage, int k, bool haveBAt);
+  /// p_k and k_k from p_{k+1}; haveBAt: [B_k A_k]' if the square-root step just formed it.
+  void backwardVectorStep(const OcpQpStage& stage, int k, const matrix_t* haveBAt);
   /// x, u from x0 and the costates lambda_k = p_k + P_k x_k.
   void forwardPass(const OcpQp& qp, OcpQpSolution& solution);
   void costate(int k, const vector_t& x, vector_t& lambda) const;
@@ -74,6 +81,9 @@ class RiccatiSolver {
   mutable std::vector<matrix_t> K_;
   std::vector<vector_t> kff_, p_;
   matrix_t BAt_, N_, PBA_, HupdateTmp_;
+  std::vector<matrix_t> BAtStage_;  ///< per stage [B A]' (enableDynamicsCache)
+  std::vector<char> BAtValid_;
+  bool dynamicsUnchanged_ = false;
   mutable vector_t v_;
   vector_t t_, gu_, gx_, l_;
 };
