@@ -8,7 +8,14 @@ torso_model: configuration_dependent
 horizon: 1.0                 # [s]
 dt: 0.015                    # [s] node spacing (about 67 nodes)
 threads: 2                   # LQ approximation workers
-terminal_lqr: true           # (6.24); falls back to the stage weight if the LQR has no solution
+# Terminal weight (6.24). true: S_LQR of the projected stance model on its controllable
+# subspace (the stance feet are fixed by the equalities yet tracked, so the full LQR has no
+# solution; include/perceptive_mpc/locomotion/terminal_lqr.h). false: the projected stage
+# Hessian. false by default: with the LQR, trot in place sways 2.1 cm instead of 1.96 cm
+# (issue 7 asks < 2 cm) and standing ends at 0.03 instead of < 0.02 (m/s, rad/s) at T.
+terminal_lqr: false
+# A stamped terrain snapshot older than this falls back to the flat plane at the feet (counted).
+terrain_max_age: 1.0         # [s]
 
 # Relaxed barriers (6.18): mu / delta per constraint family.
 friction:
@@ -31,6 +38,19 @@ collision:
   delta: 0.005
 
 swing_kp: 3.0                # [1/s] normal-direction swing velocity tracking (6.25 ff.)
+
+# Diagonal tracking weights W_B, W_i of (6.16), [x, y, z] (or per-joint HAA, HFE, KFE) each;
+# the leg weights are shared by all four legs.
+tracking_weights:
+  orientation: [100, 300, 300]         # log-map error, world axes
+  position: [1000, 1000, 1500]
+  angular_velocity: [5, 5, 5]          # base frame
+  linear_velocity: [15, 15, 30]        # base frame
+  joint_position: [2, 2, 1]
+  joint_velocity: [0.02, 0.02, 0.01]
+  foot_position: [60, 60, 60]
+  foot_velocity: [4, 4, 4]
+  contact_force: [0.001, 0.001, 0.001]
 
 # References (6.4.5).
 references:

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "perceptive_mpc/locomotion/sparse_gauss_newton.h"
+
 namespace pmpc::locomotion {
 
 DiagonalLeastSquaresCost::DiagonalLeastSquaresCost(
@@ -26,9 +28,18 @@ void DiagonalLeastSquaresCost::addQuadraticApproximation(
   // Per-instance-size scratch: one residual per problem, so these keep their size.
   thread_local ocs2::VectorFunctionLinearApproximation lin;
   thread_local ocs2::vector_t weighted;
-  thread_local ocs2::matrix_t WJx, WJu;
+  thread_local SparseGaussNewtonModel model;
   residual_->residualLinearization(info, x, u, lin);
   weighted = weights_.cwiseProduct(lin.f);
+  if (x.size() + u.size() <= SparseGaussNewtonModel::kMaxDim) {
+    // Rows of a tracking residual touch few variables: J' diag(w) J row by row.
+    model.setZero(static_cast<int>(x.size()), static_cast<int>(u.size()));
+    model.f = 0.5 * lin.f.dot(weighted);
+    model.addRows(lin, weighted, weights_);
+    model.addTo(acc);
+    return;
+  }
+  thread_local ocs2::matrix_t WJx, WJu;
   WJx.noalias() = weights_.asDiagonal() * lin.dfdx;
   WJu.noalias() = weights_.asDiagonal() * lin.dfdu;
   acc.f += 0.5 * lin.f.dot(weighted);

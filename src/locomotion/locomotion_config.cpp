@@ -20,6 +20,7 @@ LocomotionSettings loadLocomotionSettings(const std::string& filePath) {
   s.dt = root.getDouble("dt", {0.001, 0.1});
   s.threads = root.getInt("threads", {1, 64});
   s.terminalLqr = root.getBool("terminal_lqr");
+  s.terrainMaxAge = root.getDouble("terrain_max_age", {0.0, 1e9});
   {
     const config::ConfigNode n = root.child("friction");
     s.frictionCoefficient = n.getDouble("coefficient", {0.05, 2.0});
@@ -58,6 +59,21 @@ LocomotionSettings loadLocomotionSettings(const std::string& filePath) {
     n.finish();
   }
   s.swingKp = root.getDouble("swing_kp", {0.0, 100.0});
+  {
+    const config::ConfigNode n = root.child("tracking_weights");
+    TrackingWeights& w = s.weights;
+    const config::Range nonNegative{0.0, 1e9};
+    w.orientation = n.getVector("orientation", 3, nonNegative);
+    w.position = n.getVector("position", 3, nonNegative);
+    w.angularVelocity = n.getVector("angular_velocity", 3, nonNegative);
+    w.linearVelocity = n.getVector("linear_velocity", 3, nonNegative);
+    w.jointPosition = n.getVector("joint_position", 3, nonNegative);
+    w.jointVelocity = n.getVector("joint_velocity", 3, nonNegative);
+    w.footPosition = n.getVector("foot_position", 3, nonNegative);
+    w.footVelocity = n.getVector("foot_velocity", 3, nonNegative);
+    w.contactForce = n.getVector("contact_force", 3, nonNegative);
+    n.finish();
+  }
   {
     const config::ConfigNode n = root.child("references");
     ReferenceSettings& r = s.references;

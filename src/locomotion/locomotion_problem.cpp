@@ -1,14 +1,13 @@
 #include "perceptive_mpc/locomotion/locomotion_problem.h"
 
-#include <Eigen/Eigenvalues>
-
 #include "ocs2_core/constraint/equality_projection.h"
 #include "ocs2_core/constraint/soft_inequality.h"
-#include "ocs2_core/cost/lqr_terminal_weight.h"
 #include "ocs2_core/cost/quadratic_cost.h"
 #include "perceptive_mpc/locomotion/diagonal_least_squares_cost.h"
 #include "perceptive_mpc/locomotion/joint_limit_barrier_cost.h"
 #include "perceptive_mpc/locomotion/locomotion_constraints.h"
+#include "perceptive_mpc/locomotion/loopshaped_barrier_cost.h"
+#include "perceptive_mpc/locomotion/terminal_lqr.h"
 #include "perceptive_mpc/locomotion/torque_limit_constraint.h"
 
 namespace pmpc::locomotion {
@@ -133,19 +132,26 @@ LocomotionProblem makeLocomotionProblem(std::shared_ptr<const LocomotionModel> r
       std::make_shared<ocs2::QuadraticTerminalCost>(Eigen::MatrixXd::Zero(24, 24)));
   p.shaped =
       ocs2::makeLoopshapingProblem(p.original, filters, ocs2::LoopshapingPattern::Inverse, p.Rnu);
+  // Same barrier model, built in the original variables where each row touches few entries
+  // (loopshaped_barrier_cost.h); the augmented constraint stays for constraint()/minimumValue().
+  for (std::size_t i = 0; i < p.shaped->softInequalities.size(); ++i) {
+    const auto& augmented = p.shaped->softInequalities[i];
+    p.shaped->softInequalities[i] = std::make_shared<LoopshapedBarrierCost>(
+        augmented->constraintPtr(), p.original->softInequalities[i]->constraintPtr(), p.filter,
+        augmented->mu(), augmented->delta());
+  }
 
   // (6.24): S_LQR of the loopshaped model at the nominal stance, equalities projected.
   Eigen::VectorXd X0(48), V0 = Eigen::VectorXd::Zero(24);
   X0 << x0, u0.cwiseQuotient(p.filter.C);
   p.terminalWeight = Eigen::MatrixXd::Zero(48, 48);
-  if (settings.terminalLqr) {
+  {
     // No foot references: stance rows only, foot tracking errors zero at the nominal stance.
     ocs2::TargetTrajectories targets = ocs2::TargetTrajectories::constant(x0, u0);
     info.targets = &targets;
     ocs2::VectorFunctionLinearApproximation dyn, eq;
     p.shaped->dynamics->flowMapLinearization(info, X0, V0, dyn);
     p.shaped->equalityConstraints.front()->linearization(info, X0, V0, eq);
-    // Stance: foot positions as references.
     ocs2::ScalarFunctionQuadraticApproximation cost;
     cost.setZero(48, 24);
     for (const auto& c : p.shaped->stageCosts)
@@ -157,22 +163,23 @@ LocomotionProblem makeLocomotionProblem(std::shared_ptr<const LocomotionModel> r
       ocs2::VectorFunctionLinearApproximation projectedDyn;
       ocs2::projectQuadraticCost(cost, proj, projected);
       ocs2::projectLinearDynamics(dyn, proj, projectedDyn);
-      try {
-        const auto lqr = ocs2::lqrCostToGo(projectedDyn.dfdx, projectedDyn.dfdu, projected.dfdxx,
-                                           projected.dfduu, projected.dfdux, settings.dt);
-        p.terminalWeight = 0.5 * (lqr.S + lqr.S.transpose());
-        p.terminalWeightSource = "lqr";
-        // Guard: the doubling can return an indefinite S when the projected model has
-        // uncontrollable modes; keep only a p.s.d. result (see the issue 7 notes).
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(p.terminalWeight);
-        if (!(es.eigenvalues().minCoeff() >= -1e-6 * es.eigenvalues().cwiseAbs().maxCoeff()) ||
-            !(lqr.residual < 1e-3 * (1.0 + es.eigenvalues().cwiseAbs().maxCoeff()))) {
-          p.terminalWeight = projected.dfdxx;
-          p.terminalWeightSource = "stage_fallback";
+      // Default: the projected stage Hessian (one second of the running cost at x(T)).
+      p.terminalWeight = 0.5 * (projected.dfdxx + projected.dfdxx.transpose());
+      p.terminalWeightSource = "stage";
+      if (settings.terminalLqr) {
+        try {
+          // The stance foot positions are fixed by the projected equalities but still tracked:
+          // uncontrollable and costed, so the full-space LQR has no finite solution. Solve it
+          // on the controllable subspace (terminal_lqr.h).
+          const ControllableLqr lqr =
+              controllableSubspaceLqr(projectedDyn.dfdx, projectedDyn.dfdu, projected.dfdxx,
+                                      projected.dfduu, projected.dfdux, settings.dt);
+          p.terminalWeight = lqr.S;
+          p.terminalWeightSource = "lqr";
+          p.terminalControllableDim = static_cast<int>(lqr.basis.cols());
+        } catch (const std::exception&) {
+          p.terminalWeightSource = "stage_fallback";  // no reduced solution either
         }
-      } catch (const std::exception&) {
-        p.terminalWeight = projected.dfdxx;  // not stabilizable: fall back to the stage weight
-        p.terminalWeightSource = "stage_fallback";
       }
     }
   }
@@ -199,6 +206,7 @@ LocomotionMpc::LocomotionMpc(std::shared_ptr<const LocomotionModel> robot,
       problem_(makeLocomotionProblem(robot, settings)),
       gaits_(startTime, std::move(gait)),
       generator_(robot, settings.references) {
+  terrain_.setMaxAge(settings.terrainMaxAge);
   ocs2::SqpSettings sqp;
   sqp.dt = settings.dt;
   sqp.numThreads = settings.threads;

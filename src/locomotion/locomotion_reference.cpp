@@ -142,7 +142,7 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
     feetNow[i] = model::framePlacement(m, scratch.data, robot_->footFrames[i]).translation;
     lowestFoot = std::min(lowestFoot, feetNow[i].z());
   }
-  const perception::TerrainModelPtr snapshot = terrainInterface.snapshot();
+  const perception::TerrainModelPtr snapshot = terrainInterface.snapshot(t0);
   const perception::TerrainModel* terrain = snapshot.get();
   const double fallback = terrain ? terrainInterface.fallbackHeight() : lowestFoot;
   if (!terrain)

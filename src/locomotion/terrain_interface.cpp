@@ -5,8 +5,23 @@
 namespace pmpc::locomotion {
 
 void TerrainInterface::setTerrain(perception::TerrainModelPtr terrain) {
+  setTerrain(std::move(terrain), std::numeric_limits<double>::quiet_NaN());
+}
+
+void TerrainInterface::setTerrain(perception::TerrainModelPtr terrain, double stampTime) {
   std::lock_guard<std::mutex> lock(mutex_);
   terrain_ = std::move(terrain);
+  stamp_ = stampTime;
+}
+
+perception::TerrainModelPtr TerrainInterface::snapshot(double now) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // A NaN stamp compares false: unstamped snapshots never become stale.
+  if (terrain_ && now - stamp_ > maxAge_) {
+    ++staleCount_;
+    return nullptr;
+  }
+  return terrain_;
 }
 
 perception::TerrainModelPtr TerrainInterface::snapshot() const {

@@ -1,6 +1,8 @@
 // `pmpc bench mpc`: one SQP iteration of the full 48-state problem (T = 1 s, dt = 0.015 s) on a
 // fixed warm-started snapshot (issue 7): trot at 0.5 m/s from the standing state at the start of
 // a terrain scene (ground-truth terrain model, regions and SDF).
+#include <time.h>
+
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -21,6 +23,14 @@ namespace {
 
 using namespace pmpc::locomotion;
 
+/// CPU time of this process / thread [ms]: on a machine shared with other jobs the wall clock
+/// also counts the time the benchmark waited for a core; CPU time counts only its own work.
+double cpuMs(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
 double quantile(std::vector<double> v, double q) {
   if (v.empty())
     return 0.0;
@@ -28,8 +38,8 @@ double quantile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
 }
 
-/// Mean time [us] per node of each term's quadratic model / linearization over the nodes of the
-/// current plan (one thread): where the LQ approximation time goes.
+/// Mean CPU time [us] per node of each term's quadratic model / linearization over the nodes of
+/// the current plan (one thread): where the LQ approximation time goes.
 nlohmann::json termBreakdown(const LocomotionMpc& mpc, double dt) {
   const ocs2::Policy& policy = mpc.policy();
   const ocs2::OptimalControlProblem& p = *mpc.problem().shaped;
@@ -59,24 +69,27 @@ nlohmann::json termBreakdown(const LocomotionMpc& mpc, double dt) {
       const Eigen::VectorXd& V = policy.inputs[k];
       cost.setZero(48, 24);
       setKinematicsCaching(false);  // each term pays its own kinematics here
-      pmpc::cli::Stopwatch watch;
+      double start = cpuMs(CLOCK_THREAD_CPUTIME_ID);
+      auto lap = [&start] {
+        const double now = cpuMs(CLOCK_THREAD_CPUTIME_ID);
+        const double ms = now - start;
+        start = now;
+        return ms;
+      };
       ocs2::discreteFlowLinearization(*p.dynamics, ocs2::IntegratorType::RK2, info, dt, X, V, ws,
                                       lin);
-      add("dynamics_rk2", watch.elapsedMs());
+      add("dynamics_rk2", lap());
       for (std::size_t i = 0; i < p.stageCosts.size(); ++i) {
-        watch.restart();
         p.stageCosts[i]->addQuadraticApproximation(info, X, V, cost);
-        add(i < 2 ? stageNames[i] : "stage_cost_" + std::to_string(i), watch.elapsedMs());
+        add(i < 2 ? stageNames[i] : "stage_cost_" + std::to_string(i), lap());
       }
       for (std::size_t i = 0; i < p.softInequalities.size(); ++i) {
-        watch.restart();
         p.softInequalities[i]->addQuadraticApproximation(info, X, V, cost);
-        add(i < 4 ? softNames[i] : "soft_" + std::to_string(i), watch.elapsedMs());
+        add(i < 4 ? softNames[i] : "soft_" + std::to_string(i), lap());
       }
       for (const auto& c : p.equalityConstraints) {
-        watch.restart();
         c->linearization(info, X, V, lin);
-        add("contact_equalities", watch.elapsedMs());
+        add("contact_equalities", lap());
       }
       ++nodes;
     }
@@ -139,23 +152,33 @@ int runBenchMpc(const std::vector<std::string>& args) {
   X[4] = scene.start.y();
   X[5] += ground;
   const TwistCommand command{0.5, 0.0, 0.0};
-  std::vector<double> lq, qp, ls, total;
+  std::vector<double> lq, qp, ls, total, cpu;
   ocs2::MpcUpdate last;
   int failures = 0;
   const auto stats =
       pmpc::cli::timeRepeated(parser.getInt("warmup"), parser.getInt("repeats"), [&] {
+        const double cpuStart = cpuMs(CLOCK_PROCESS_CPUTIME_ID);
         last = mpc.update(0.0, X, command);
+        cpu.push_back(cpuMs(CLOCK_PROCESS_CPUTIME_ID) - cpuStart);
         failures += last.success ? 0 : 1;
         lq.push_back(last.timing.lqMs);
         qp.push_back(last.timing.qpMs);
         ls.push_back(last.timing.lineSearchMs);
         total.push_back(last.timing.totalMs);
       });
+  // The per-update vectors also saw the warm-up iterations: keep the timed ones only.
+  for (auto* v : {&lq, &qp, &ls, &total, &cpu})
+    v->erase(v->begin(),
+             v->begin() + std::min<std::ptrdiff_t>(parser.getInt("warmup"),
+                                                   static_cast<std::ptrdiff_t>(v->size())));
   // median_ms/p99_ms time the whole update (reference generation + one SQP iteration); the
   // solver's own total (sqp_total_*) is the figure of the issue's goal.
   nlohmann::json result = pmpc::cli::toJson(stats);
   result["sqp_total_median_ms"] = quantile(total, 0.5);
   result["sqp_total_p99_ms"] = quantile(total, 0.99);
+  // CPU time of the whole update summed over all threads (load-independent work measure).
+  result["cpu_median_ms"] = quantile(cpu, 0.5);
+  result["cpu_min_ms"] = *std::min_element(cpu.begin(), cpu.end());
   result["lq_median_ms"] = quantile(lq, 0.5);
   result["lq_p99_ms"] = quantile(lq, 0.99);
   result["qp_median_ms"] = quantile(qp, 0.5);

@@ -31,6 +31,8 @@ TEST(LocomotionConfig, ShippedFileHasTheDesignValues) {
   EXPECT_EQ(s.torsoModel, TorsoModelType::ConfigurationDependent);
   EXPECT_DOUBLE_EQ(s.horizon, 1.0);
   EXPECT_DOUBLE_EQ(s.dt, 0.015);
+  EXPECT_FALSE(s.terminalLqr);
+  EXPECT_DOUBLE_EQ(s.terrainMaxAge, 1.0);
   // Relaxed-barrier mu/delta of DESIGN.md.
   EXPECT_DOUBLE_EQ(s.frictionMu, 0.1);
   EXPECT_DOUBLE_EQ(s.frictionDelta, 5.0);
@@ -46,6 +48,8 @@ TEST(LocomotionConfig, ShippedFileHasTheDesignValues) {
   EXPECT_DOUBLE_EQ(s.collision.midSwingMargin, 0.04);
   EXPECT_DOUBLE_EQ(s.references.liftoffSpeed, 0.2);
   EXPECT_DOUBLE_EQ(s.references.touchdownSpeed, 0.4);
+  // The shipped tracking weights are the documented defaults of TrackingWeights.
+  EXPECT_EQ(s.weights.diagonal(), TrackingWeights{}.diagonal());
 }
 
 TEST(LocomotionConfig, UnknownKeyAndOutOfRangeAreErrorsNamingTheKey) {
@@ -66,5 +70,16 @@ TEST(LocomotionConfig, UnknownKeyAndOutOfRangeAreErrorsNamingTheKey) {
     FAIL() << "out-of-range value accepted";
   } catch (const pmpc::config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("knee_radius"), std::string::npos) << e.what();
+  }
+  const std::string weight =
+      writeTemp(std::regex_replace(text, std::regex("position: \\[1000, 1000, 1500\\]"),
+                                   "position: [1000, -1, 1500]"),
+                "locomotion_weight.yaml");
+  try {
+    loadLocomotionSettings(weight);
+    FAIL() << "negative tracking weight accepted";
+  } catch (const pmpc::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("tracking_weights.position"), std::string::npos)
+        << e.what();
   }
 }

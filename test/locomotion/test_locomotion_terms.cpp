@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 
 #include "ocs2_core/constraint/soft_inequality.h"
+#include "ocs2_core/cost/quadratic_cost.h"
+#include "ocs2_core/loopshaping/loopshaping.h"
 #include "perceptive_mpc/locomotion/collision_constraint.h"
 #include "perceptive_mpc/locomotion/diagonal_least_squares_cost.h"
 #include "perceptive_mpc/locomotion/joint_limit_barrier_cost.h"
 #include "perceptive_mpc/locomotion/locomotion_constraints.h"
 #include "perceptive_mpc/locomotion/locomotion_costs.h"
 #include "perceptive_mpc/locomotion/locomotion_problem.h"
+#include "perceptive_mpc/locomotion/loopshaped_barrier_cost.h"
 #include "perceptive_mpc/locomotion/torque_limit_constraint.h"
 #include "perceptive_mpc/model/euler_zyx.h"
 #include "perceptive_mpc/model/kinematics.h"
@@ -272,6 +275,20 @@ TEST(CollisionConstraint, SwingRelaxationVanishesAtContactAndGuidesBackFromBelow
 }
 
 namespace {
+/// Two quadratic models (and the values of their terms) agree to rounding.
+void expectSameModel(const ocs2::ScalarFunctionQuadraticApproximation& qa,
+                     const ocs2::ScalarFunctionQuadraticApproximation& qb, double valueA,
+                     double valueB) {
+  const double scale = 1.0 + std::abs(qb.f) + qb.dfdxx.cwiseAbs().maxCoeff();
+  EXPECT_NEAR(qa.f, qb.f, 1e-10 * scale);
+  EXPECT_NEAR(valueA, valueB, 1e-10 * scale);
+  EXPECT_LT((qa.dfdx - qb.dfdx).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  EXPECT_LT((qa.dfdu - qb.dfdu).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  EXPECT_LT((qa.dfdxx - qb.dfdxx).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  EXPECT_LT((qa.dfdux - qb.dfdux).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  EXPECT_LT((qa.dfduu - qb.dfduu).cwiseAbs().maxCoeff(), 1e-10 * scale);
+}
+
 /// Both costs' quadratic models at the fixture point agree to rounding.
 void expectSameQuadraticModel(const ocs2::StageCost& a, const ocs2::StageCost& b, const Fixture& fx,
                               double t) {
@@ -284,14 +301,7 @@ void expectSameQuadraticModel(const ocs2::StageCost& a, const ocs2::StageCost& b
   qb.setZero(24, 24);
   a.addQuadraticApproximation(info, fx.x, fx.u, qa);
   b.addQuadraticApproximation(info, fx.x, fx.u, qb);
-  const double scale = 1.0 + std::abs(qb.f) + qb.dfdxx.cwiseAbs().maxCoeff();
-  EXPECT_NEAR(qa.f, qb.f, 1e-10 * scale);
-  EXPECT_NEAR(a.value(info, fx.x, fx.u), b.value(info, fx.x, fx.u), 1e-10 * scale);
-  EXPECT_LT((qa.dfdx - qb.dfdx).cwiseAbs().maxCoeff(), 1e-10 * scale);
-  EXPECT_LT((qa.dfdu - qb.dfdu).cwiseAbs().maxCoeff(), 1e-10 * scale);
-  EXPECT_LT((qa.dfdxx - qb.dfdxx).cwiseAbs().maxCoeff(), 1e-10 * scale);
-  EXPECT_LT((qa.dfdux - qb.dfdux).cwiseAbs().maxCoeff(), 1e-10 * scale);
-  EXPECT_LT((qa.dfduu - qb.dfduu).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  expectSameModel(qa, qb, a.value(info, fx.x, fx.u), b.value(info, fx.x, fx.u));
 }
 }  // namespace
 
@@ -355,5 +365,50 @@ TEST(FootholdConstraint, HalfSpaceRowsAndJacobiansMatchFiniteDifferences) {
             .translation;
     EXPECT_LT((c.segment<4>(row) - (A * p + b)).cwiseAbs().maxCoeff(), 1e-12) << "leg " << l;
     row += 4;
+  }
+}
+
+// The barrier built in the original variables and mapped through u = C s + D nu against ocs2's
+// generic RelaxedBarrierCost around its LoopshapingConstraint (dense augmented products).
+TEST(LoopshapedBarrierCost, MatchesTheGenericBarrierOfTheLoopshapedProblem) {
+  Fixture fx;
+  auto original = std::make_shared<ocs2::OptimalControlProblem>();
+  original->dynamics = std::make_shared<SwitchedModelDynamics>(
+      robot()->torso, TorsoModelType::ConfigurationDependent);
+  original->stageCosts.push_back(std::make_shared<ocs2::QuadraticStageCost>(
+      Eigen::MatrixXd::Identity(24, 24), Eigen::MatrixXd::Identity(24, 24)));
+  original->terminalCosts.push_back(
+      std::make_shared<ocs2::QuadraticTerminalCost>(Eigen::MatrixXd::Identity(24, 24)));
+  const Eigen::VectorXd mu = Eigen::VectorXd::Constant(1, 0.7),
+                        delta = Eigen::VectorXd::Constant(1, 2.0);
+  original->softInequalities.push_back(std::make_shared<ocs2::RelaxedBarrierCost>(
+      std::make_shared<FrictionConeConstraint>(fx.holder, 0.6), mu, delta));
+  original->softInequalities.push_back(std::make_shared<ocs2::RelaxedBarrierCost>(
+      std::make_shared<TorqueLimitConstraint>(robot(), 0.2), mu, delta));
+  const auto filters = locomotionShapingFilters();
+  const auto shaped = ocs2::makeLoopshapingProblem(
+      original, filters, ocs2::LoopshapingPattern::Inverse, Eigen::MatrixXd::Identity(24, 24));
+  const auto filter = ocs2::realizeInverseShaping(filters);
+  Eigen::VectorXd X(48);
+  X << fx.x, fx.u.cwiseQuotient(filter.C) + 0.1 * Eigen::VectorXd::Random(24);
+  const Eigen::VectorXd V = Eigen::VectorXd::Random(24);
+  for (std::size_t i = 0; i < shaped->softInequalities.size(); ++i) {
+    const auto& generic = *shaped->softInequalities[i];
+    const LoopshapedBarrierCost mine(
+        generic.constraintPtr(), original->softInequalities[i]->constraintPtr(), filter, mu, delta);
+    for (double t : {0.1, 0.5}) {
+      ocs2::StageInfo info;
+      info.time = t;
+      info.mode = fx.modes.modeAt(t);
+      info.targets = &fx.targets;
+      ocs2::ScalarFunctionQuadraticApproximation qa, qb;
+      qa.setZero(48, 24);
+      qb.setZero(48, 24);
+      mine.addQuadraticApproximation(info, X, V, qa);
+      generic.addQuadraticApproximation(info, X, V, qb);
+      EXPECT_GT(qb.dfdxx.cwiseAbs().maxCoeff(), 0.0) << "term " << i << " has no curvature";
+      SCOPED_TRACE("soft term " + std::to_string(i));
+      expectSameModel(qa, qb, mine.value(info, X, V), generic.value(info, X, V));
+    }
   }
 }

@@ -28,7 +28,10 @@ struct LocomotionSettings {
   CollisionSettings collision;
   double collisionMu = 2.5, collisionDelta = 0.005;
   double swingKp = 3.0;
-  bool terminalLqr = true;
+  /// (6.24) terminal weight: S_LQR on the controllable subspace (true) or the projected stage
+  /// Hessian (false, default: see config/locomotion.yaml).
+  bool terminalLqr = false;
+  double terrainMaxAge = 1.0;  ///< [s] older stamped terrain snapshots fall back to flat
   double horizon = 1.0;
   double dt = 0.015;
   int threads = 2;
@@ -46,9 +49,12 @@ struct LocomotionProblem {
   ocs2::FilterRealization filter;
   Eigen::MatrixXd Rnu;
   Eigen::MatrixXd terminalWeight;  ///< S_LQR (48 x 48)
-  /// How terminalWeight was obtained: "lqr" (6.24), "stage_fallback" (projected stage Hessian:
-  /// the LQR had no p.s.d. solution) or "none" (terminal_lqr off / projection failed).
+  /// How terminalWeight was obtained: "stage" (projected stage Hessian at the nominal stance,
+  /// the default), "lqr" ((6.24) on the controllable subspace of the projected stance model,
+  /// terminal_lqr.h; settings.terminalLqr), "stage_fallback" (the LQR had no solution) or
+  /// "none" (the stance equalities could not be projected).
   std::string terminalWeightSource = "none";
+  int terminalControllableDim = 0;  ///< dimension of that subspace (of 48)
 };
 
 LocomotionProblem makeLocomotionProblem(std::shared_ptr<const LocomotionModel> robot,
