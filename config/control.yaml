@@ -12,6 +12,8 @@ contact_events:              # 6.6.1
   early_contact_window: 0.1  # [s] measured contact with a planned touchdown this close = early
   regain_velocity: 0.4       # [m/s] downward foot speed of the regaining motion
   report_early_contacts: true  # early contacts become the MPC's initial contact state
+  early_contact_stance: true   # the WBC holds an early-contact foot (zero force) instead of
+                               # tracking the rest of its swing into the ground
 
 stance_hold:                 # fallback without a valid policy: torso PD towards the held pose
   kp: 100.0                  # [1/s^2]

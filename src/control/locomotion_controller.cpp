@@ -107,6 +107,7 @@ LocomotionControllerSettings loadLocomotionControllerSettings(const std::string&
   s.contactEvents.earlyContactWindow = events.getDouble("early_contact_window", {0.0, 1.0});
   s.contactEvents.regainVelocity = events.getDouble("regain_velocity", {0.0, 5.0});
   s.reportEarlyContacts = events.getBool("report_early_contacts");
+  s.earlyContactStance = events.getBool("early_contact_stance");
   events.finish();
   const config::ConfigNode hold = root.child("stance_hold");
   s.stanceHold.kp = hold.getDouble("kp", {0.0, 1e4});
@@ -555,6 +556,16 @@ void LocomotionController::Impl::tickImpl(const RobotMeasurement& m,
   previousYaw = q[3];
   updateDisturbance(s);
   events = evaluateContactEvents(planned, m.footContacts, touchdown, s.contactEvents);
+  // An early touchdown (6.6.1) ends the swing for the WBC as well: the foot is held where it
+  // landed (no-motion task, friction cone, zero force reference until the next plan) instead of
+  // tracking the rest of the swing trajectory into the ground, which bounces it off again.
+  if (s.earlyContactStance) {
+    for (std::size_t leg = 0; leg < 4; ++leg) {
+      if (events.events[leg] == ContactEvent::kEarlyContact) {
+        events.wbcContacts[leg] = true;
+      }
+    }
+  }
 
   const ExecutionStatus status =
       adapter.update(policy, m.time, q, v, events.wbcContacts, events.zeroForceFeet, disturbance);

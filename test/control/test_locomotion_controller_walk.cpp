@@ -289,6 +289,13 @@ void expectWalks(const WalkResult& r, double speed, double walkDuration) {
   EXPECT_EQ(r.stats.stalePolicyTicks, 0);
 }
 
+// The operator's usual command (pmpc scenario flat): from standing straight to 0.5 m/s trot.
+TEST(LocomotionControllerWalk, StartsWalkingFromStance) {
+  const WalkResult r = walk({{1.0, "stance", 0.0}, {3.0, "trot", 0.5}}, logPath("start"));
+  printResult("start", r);
+  expectWalks(r, 0.5, 3.0);
+}
+
 TEST(LocomotionControllerWalk, DISABLED_TrotsOnSoftGround) {
   const WalkResult r =
       walk({{0.5, "stance", 0.0}, {1.0, "trot", 0.0}, {2.5, "trot", 0.5}}, logPath("soft"), "soft");

@@ -70,6 +70,9 @@ struct LocomotionControllerSettings {
   /// Report early contacts (measured, planned to start within contactEvents.earlyContactWindow)
   /// to the MPC as the initial contact state of the next plan (6.6.1).
   bool reportEarlyContacts = true;
+  /// The WBC treats an early-contact foot as a stance foot with zero force reference (instead
+  /// of finishing its swing), until the plan has it in contact.
+  bool earlyContactStance = true;
 };
 
 /// Reads config/control.yaml (or `controlYaml`) strictly, and the locomotion / WBC settings
