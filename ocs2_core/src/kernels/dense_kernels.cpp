@@ -63,37 +63,9 @@ inline void microKernel(int p0, int p1, double alpha, const double* A, int lda, 
   }
 }
 
-/// Remainder blocks of any size (mb <= kMb, nb <= kNb), accumulated like the full kernel.
-inline void edgeKernel(int mb, int nb, int p0, int p1, double alpha, const double* A, int lda,
-                       const double* B, long bsj, long bsp, double* C, int ldc, bool lowerB = false,
-                       bool overwrite = false) {
-  double acc[kNb][kMb];
-  for (int j = 0; j < kNb; ++j) {
-    for (int i = 0; i < kMb; ++i) {
-      acc[j][i] = 0.0;
-    }
-  }
-  for (int p = p0; p < p1; ++p) {
-    const double* a = A + static_cast<long>(p) * lda;
-    for (int j = 0; j < nb; ++j) {
-      const double b = (!lowerB || p >= p0 + j) ? B[j * bsj + p * bsp] : 0.0;
-      for (int i = 0; i < mb; ++i) {
-        acc[j][i] += a[i] * b;
-      }
-    }
-  }
-  for (int j = 0; j < nb; ++j) {
-    double* c = C + static_cast<long>(j) * ldc;
-    for (int i = 0; i < mb; ++i) {
-      c[i] = (overwrite ? 0.0 : c[i]) + alpha * acc[j][i];
-    }
-  }
-}
-
 /// One register block of C at (rest rows, nb <= kNb columns): the largest of 24/16/8/4 rows that
 /// fits, with nb = 4, 3, 2 or 1 columns (a projected input of 12 gives nu + nx = 60 = 2 x 24 + 8 +
-/// 4; 13..15 equality rows give column remainders). Only < 4 remaining rows take the generic
-/// edge kernel. Returns the rows done.
+/// 4; 13..15 equality rows give column remainders). Returns the rows done (rest > 0).
 template <int NB>
 inline int rowBlock(int rest, int p0, int p1, double alpha, const double* A, int lda,
                     const double* B, long bsj, long bsp, double* C, int ldc, bool lowerB,
@@ -114,7 +86,14 @@ inline int rowBlock(int rest, int p0, int p1, double alpha, const double* A, int
     microKernel<4, NB>(p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
     return 4;
   }
-  edgeKernel(rest, NB, p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+  // 1..3 rows (e.g. nu + nx = 57..59 for 13..15 equality rows): compile-time sizes as well.
+  if (rest == 3) {
+    microKernel<3, NB>(p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+  } else if (rest == 2) {
+    microKernel<2, NB>(p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+  } else {
+    microKernel<1, NB>(p0, p1, alpha, A, lda, B, bsj, bsp, C, ldc, lowerB, overwrite);
+  }
   return rest;
 }
 
