@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "cli/timing.h"
@@ -72,7 +73,8 @@ void writeLogHeader(std::ostream& log) {
   for (const char* leg : kLegs) {
     log << ",stance_" << leg;
   }
-  log << ",knee_penetration_m,push_y_n,steps,missteps,terrain_updates,mpc_ok\n";
+  log << ",knee_penetration_m,push_y_n,steps,missteps,terrain_updates,mpc_ok,plan_x_m,plan_y_m,"
+         "plan_z_m\n";
 }
 
 }  // namespace
@@ -243,8 +245,9 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
       maxKneePenetration = penetration;
       maxKneePenetrationTime = obs->time;
     }
-    if (const auto planned = controller->plannedBasePosition(obs->time)) {
-      positionErrorSum += (obs->basePosition - *planned).norm();
+    const std::optional<Eigen::Vector3d> plannedBase = controller->plannedBasePosition(obs->time);
+    if (plannedBase) {
+      positionErrorSum += (obs->basePosition - *plannedBase).norm();
       ++positionErrorSamples;
     }
     if (spec.walking && obs->time >= spec.settleTime) {
@@ -282,7 +285,13 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
         log << ',' << (stance ? 1 : 0);
       }
       log << ',' << penetration << ',' << push.y() << ',' << tracker.steps() << ','
-          << tracker.missteps() << ',' << terrainUpdates << ',' << (mpcOk ? 1 : 0) << '\n';
+          << tracker.missteps() << ',' << terrainUpdates << ',' << (mpcOk ? 1 : 0);
+      if (plannedBase) {
+        log << ',' << plannedBase->x() << ',' << plannedBase->y() << ',' << plannedBase->z();
+      } else {
+        log << ",,,";
+      }
+      log << '\n';
     }
     if (!reason.empty()) {
       fellAt = obs->time;
