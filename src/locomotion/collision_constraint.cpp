@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "perceptive_mpc/locomotion/foot_kinematics.h"
+#include "perceptive_mpc/locomotion/instance_scratch.h"
 #include "perceptive_mpc/locomotion/switched_model_state.h"
 
 namespace pmpc::locomotion {
@@ -40,7 +41,9 @@ double CollisionConstraint::swingFootRelaxation(const FootPhase& phase, double t
 
 void CollisionConstraint::value(const ocs2::StageInfo& info, const ocs2::vector_t& x,
                                 const ocs2::vector_t& u, ocs2::vector_t& c) const {
-  thread_local ocs2::VectorFunctionLinearApproximation scratch;
+  // Row counts change with the mode: one scratch per count (no reallocation between nodes).
+  auto& scratch =
+      instanceScratch<ocs2::VectorFunctionLinearApproximation>(this, numConstraints(info));
   evaluate(info, x, u, scratch, false);
   c = scratch.f;
 }

@@ -193,4 +193,39 @@ void GaitSchedule::prune(double time) {
     segments_.erase(segments_.begin(), segments_.begin() + static_cast<long>(i));
 }
 
+ocs2::ModeSchedule withEarlyContacts(const ocs2::ModeSchedule& schedule, double t0,
+                                     const std::array<bool, 4>& earlyContacts) {
+  std::vector<double> times;
+  std::vector<int> modes;
+  const auto& events = schedule.eventTimes;
+  // First mode interval that contains t0 and the ones after it.
+  std::size_t first = 0;
+  while (first < events.size() && events[first] <= t0)
+    ++first;
+  std::array<bool, 4> stillEarly = earlyContacts;
+  for (std::size_t k = 0; k < schedule.modeSequence.size(); ++k) {
+    int mode = schedule.modeSequence[k];
+    if (k >= first) {
+      for (int leg = 0; leg < 4; ++leg) {
+        const auto l = static_cast<std::size_t>(leg);
+        if (!stillEarly[l])
+          continue;
+        if (inContact(mode, leg))
+          stillEarly[l] = false;  // the planned touchdown: the plan continues as scheduled
+        else
+          mode |= 1 << leg;
+      }
+    }
+    if (k == 0) {
+      modes.push_back(mode);
+    } else if (mode == modes.back()) {
+      continue;  // merged: the event at events[k - 1] no longer switches anything
+    } else {
+      times.push_back(events[k - 1]);
+      modes.push_back(mode);
+    }
+  }
+  return ocs2::ModeSchedule(std::move(times), std::move(modes));
+}
+
 }  // namespace pmpc::locomotion

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "perceptive_mpc/locomotion/foot_kinematics.h"
+#include "perceptive_mpc/locomotion/instance_scratch.h"
 #include "perceptive_mpc/locomotion/switched_model_state.h"
 
 namespace pmpc::locomotion {
@@ -46,7 +47,9 @@ int ContactEqualityConstraint::numConstraints(const ocs2::StageInfo& info) const
 
 void ContactEqualityConstraint::value(const ocs2::StageInfo& info, const ocs2::vector_t& x,
                                       const ocs2::vector_t& u, ocs2::vector_t& c) const {
-  thread_local ocs2::VectorFunctionLinearApproximation scratch;
+  // Row counts change with the mode: one scratch per count (no reallocation between nodes).
+  auto& scratch =
+      instanceScratch<ocs2::VectorFunctionLinearApproximation>(this, numConstraints(info));
   evaluate(info, x, u, scratch, false);
   c = scratch.f;
 }
@@ -114,11 +117,19 @@ int FrictionConeConstraint::numConstraints(const ocs2::StageInfo& info) const {
   return numContacts(info.mode);
 }
 
-void FrictionConeConstraint::value(const ocs2::StageInfo& info, const ocs2::vector_t& x,
+void FrictionConeConstraint::value(const ocs2::StageInfo& info, const ocs2::vector_t&,
                                    const ocs2::vector_t& u, ocs2::vector_t& c) const {
-  thread_local ocs2::VectorFunctionLinearApproximation scratch;
-  linearization(info, x, u, scratch);
-  c = scratch.f;
+  // Same rows as linearization(), without the Jacobian (no scratch, no allocation).
+  c.resize(numConstraints(info));
+  const FootReferences* feet = references_ ? references_->feet.get() : nullptr;
+  int row = 0;
+  for (int l = 0; l < kNumLegs; ++l) {
+    if (!inContact(info.mode, l))
+      continue;
+    const Eigen::Vector3d nrm = feet ? feet->normal(l, info.time) : Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d F = terrainRotation(nrm).transpose() * u.segment<3>(S::kForces + 3 * l);
+    c[row++] = mu_ * F.z() - std::sqrt(F.x() * F.x() + F.y() * F.y() + epsilon_ * epsilon_);
+  }
 }
 
 void FrictionConeConstraint::linearization(const ocs2::StageInfo& info, const ocs2::vector_t&,
@@ -166,9 +177,29 @@ int FootholdConstraint::numConstraints(const ocs2::StageInfo& info) const {
 
 void FootholdConstraint::value(const ocs2::StageInfo& info, const ocs2::vector_t& x,
                                const ocs2::vector_t& u, ocs2::vector_t& c) const {
-  thread_local ocs2::VectorFunctionLinearApproximation scratch;
-  linearization(info, x, u, scratch);
-  c = scratch.f;
+  // Same rows as linearization(), without the Jacobian (no scratch, no allocation).
+  const int n = numConstraints(info);
+  c.resize(n);
+  if (n == 0)
+    return;
+  const FootReferences& feet = *references_->feet;
+  const model::Model& m = *robot_->model;
+  KinematicsScratch& scratch = threadScratch(m);
+  updateKinematics(m, x, u, scratch);
+  int row = 0;
+  for (int l = 0; l < kNumLegs; ++l) {
+    if (!inContact(info.mode, l))
+      continue;
+    const FootPhase& phase = feet.phaseAt(l, info.time);
+    const int k = static_cast<int>(phase.halfSpaceB.size());
+    if (k == 0 || !phase.contact)
+      continue;
+    const FrameKinematics& fk =
+        frameKinematics(m, robot_->footFrames[static_cast<std::size_t>(l)], scratch);
+    c.segment(row, k).noalias() = phase.halfSpaceA * fk.position;
+    c.segment(row, k) += phase.halfSpaceB;
+    row += k;
+  }
 }
 
 void FootholdConstraint::linearization(const ocs2::StageInfo& info, const ocs2::vector_t& x,

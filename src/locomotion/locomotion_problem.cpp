@@ -217,12 +217,19 @@ LocomotionMpc::LocomotionMpc(std::shared_ptr<const LocomotionModel> robot,
 
 ocs2::MpcUpdate LocomotionMpc::update(double t, const Eigen::VectorXd& X,
                                       const TwistCommand& command) {
+  return update(t, X, command, {{false, false, false, false}});
+}
+
+ocs2::MpcUpdate LocomotionMpc::update(double t, const Eigen::VectorXd& X,
+                                      const TwistCommand& command,
+                                      const std::array<bool, 4>& earlyContacts) {
   const double tf = t + settings_.horizon;
   gaits_.prune(t - 2.0);
-  const ocs2::ModeSchedule longModes = gaits_.modeSchedule(t, tf + 1.0);
+  const ocs2::ModeSchedule longModes =
+      withEarlyContacts(gaits_.modeSchedule(t, tf + 1.0), t, earlyContacts);
   lastTargets_ = generator_.update(t, tf, X, command, longModes, terrain_);
   problem_.references->feet = lastTargets_.feet;
-  lastModes_ = gaits_.modeSchedule(t, tf);
+  lastModes_ = withEarlyContacts(gaits_.modeSchedule(t, tf), t, earlyContacts);
   return mpc_->update(t, X, lastTargets_.targets, lastModes_);
 }
 

@@ -43,7 +43,7 @@ LoopshapedBarrierCost::LoopshapedBarrierCost(
 
 double LoopshapedBarrierCost::value(const ocs2::StageInfo& info, const ocs2::vector_t& X,
                                     const ocs2::vector_t& nu) const {
-  BarrierScratch& s = instanceScratch<BarrierScratch>(this);
+  BarrierScratch& s = instanceScratch<BarrierScratch>(this, original_->numConstraints(info));
   originalVariables(C_, D_, X, nu, s);
   original_->value(info, s.x, s.u, s.h);
   double sum = 0.0;
@@ -55,7 +55,7 @@ double LoopshapedBarrierCost::value(const ocs2::StageInfo& info, const ocs2::vec
 void LoopshapedBarrierCost::addQuadraticApproximation(
     const ocs2::StageInfo& info, const ocs2::vector_t& X, const ocs2::vector_t& nu,
     ocs2::ScalarFunctionQuadraticApproximation& acc) const {
-  BarrierScratch& s = instanceScratch<BarrierScratch>(this);
+  BarrierScratch& s = instanceScratch<BarrierScratch>(this, original_->numConstraints(info));
   originalVariables(C_, D_, X, nu, s);
   original_->linearization(info, s.x, s.u, s.lin);
   const Eigen::Index n = s.lin.f.size();

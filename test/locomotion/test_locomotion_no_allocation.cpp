@@ -5,6 +5,7 @@
 
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -151,4 +152,32 @@ TEST(LocomotionNoAllocation, SharedKinematicsPassIsExact) {
     EXPECT_TRUE(cached.lin[i].dfdu == uncached.lin[i].dfdu) << "term " << i;
     EXPECT_TRUE(cached.value[i] == uncached.value[i]) << "term " << i;
   }
+}
+
+// The loopshaped barrier terms of the 48-state problem (LoopshapedBarrierCost) keep one scratch
+// per term and row count: once every mode was seen, no node allocates.
+TEST(LocomotionNoAllocation, LoopshapedBarrierTermsAllocateNothingOnceSized) {
+  TrotSnapshot snapshot;
+  const ocs2::Policy& policy = snapshot.mpc->policy();
+  const ocs2::OptimalControlProblem& shaped = *snapshot.mpc->problem().shaped;
+  ocs2::ScalarFunctionQuadraticApproximation cost;
+  double sum = 0.0;
+  auto runAll = [&] {
+    for (std::size_t k = 0; k + 1 < policy.times.size(); ++k) {
+      ocs2::StageInfo info;
+      info.time = policy.times[k];
+      info.mode = policy.modeSchedule.modeAt(info.time);
+      info.targets = &snapshot.mpc->lastTargets().targets;
+      cost.setZero(48, 24);
+      for (const auto& term : shaped.softInequalities) {
+        term->addQuadraticApproximation(info, policy.states[k], policy.inputs[k], cost);
+        sum += term->value(info, policy.states[k], policy.inputs[k]);
+      }
+    }
+  };
+  runAll();  // sizes every (term, row count) scratch
+  const long before = allocations.load();
+  runAll();
+  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(sum));
 }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,12 @@ Gait gaitFromLegStances(const std::string& name, double cycleDuration,
 /// Unknown name: std::invalid_argument listing the known ones.
 Gait makeGait(const std::string& name);
 const std::vector<std::string>& gaitNames();
+
+/// Thesis 6.6.1, early touchdown: legs flagged in `earlyContacts` are in contact from t0 on
+/// (their planned swing is cut short at t0, up to the planned touchdown); modes repeated by the
+/// change are merged. Legs not flagged keep the schedule.
+ocs2::ModeSchedule withEarlyContacts(const ocs2::ModeSchedule& schedule, double t0,
+                                     const std::array<bool, 4>& earlyContacts);
 
 /// Gaits placed in absolute time. The active gait repeats; a new gait (setGait) starts at the
 /// end of the cycle that is running at the request time, so the part of the plan that is being

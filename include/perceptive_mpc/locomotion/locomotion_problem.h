@@ -74,6 +74,10 @@ class LocomotionMpc {
   LocomotionMpc(std::shared_ptr<const LocomotionModel> robot, LocomotionSettings settings,
                 double startTime, Gait gait);
   ocs2::MpcUpdate update(double t, const Eigen::VectorXd& X, const TwistCommand& command);
+  /// The same, with the early touchdowns the execution measured (6.6.1): those legs are planned
+  /// in contact from t on (withEarlyContacts), for the references and the MPC alike.
+  ocs2::MpcUpdate update(double t, const Eigen::VectorXd& X, const TwistCommand& command,
+                         const std::array<bool, 4>& earlyContacts);
   GaitSchedule& gaitSchedule() { return gaits_; }
   TerrainInterface& terrain() { return terrain_; }
   const ocs2::Policy& policy() const { return mpc_->policy(); }
