@@ -17,6 +17,7 @@ if(TARGET ocs2_core AND TARGET pmpc_wbc AND TARGET pmpc_locomotion)
     SOURCES test/control/test_policy_executor.cpp test/control/test_contact_events.cpp
             test/control/test_wbc_reference_builder.cpp
             test/control/test_loopshaped_policy_adapter.cpp
+            test/control/test_early_contact_schedule.cpp
     LIBS pmpc_control)
   # Own binary: it interposes malloc to count allocations per tick.
   pmpc_add_gtest(test_control_allocation

@@ -146,7 +146,7 @@ struct LocomotionController::Impl {
                      const std::array<bool, 4>& estimatorContacts = {{true, true, true, true}});
   void resetFromMeasurement(const RobotMeasurement& m, const LocomotionControllerSettings& s);
   void publishMpcState(double time, const Eigen::VectorXd& state,
-                       const std::array<bool, 4>& initialContacts);
+                       const std::array<bool, 4>& earlyContacts);
   void tickImpl(const RobotMeasurement& m, const LocomotionControllerSettings& s);
   /// The generalized force the observer sees beyond the feet (base rows of tau_ext minus the
   /// base rows of sum J_i^T lambda_i, lambda_i from the leg rows), as the disturbance of (6.6).
@@ -177,7 +177,7 @@ struct LocomotionController::Impl {
   Eigen::VectorXd sharedState;  ///< 48, [x measured; s] at sharedTime
   double sharedTime = 0.0;
   bool sharedValid = false;
-  std::array<bool, 4> sharedInitialContacts{{true, true, true, true}};
+  std::array<bool, 4> sharedEarlyContacts{{false, false, false, false}};  ///< 6.6.1
 
   // --- control side (control thread) ---
   LoopshapedPolicyAdapter adapter;
@@ -257,11 +257,11 @@ void LocomotionController::Impl::measuredState(const RobotMeasurement& m, bool u
 }
 
 void LocomotionController::Impl::publishMpcState(double time, const Eigen::VectorXd& state,
-                                                 const std::array<bool, 4>& initialContacts) {
+                                                 const std::array<bool, 4>& earlyContacts) {
   std::lock_guard<std::mutex> lock(stateMutex);
   sharedState = state;
   sharedTime = time;
-  sharedInitialContacts = initialContacts;
+  sharedEarlyContacts = earlyContacts;
   sharedValid = true;
 }
 
@@ -363,7 +363,7 @@ void LocomotionController::reset(const RobotMeasurement& m) {
     std::lock_guard<std::mutex> lock(d.stateMutex);
     d.sharedState = X;
     d.sharedTime = m.time;
-    d.sharedInitialContacts = {{true, true, true, true}};
+    d.sharedEarlyContacts = {{false, false, false, false}};
     d.sharedValid = true;
   }
   d.policyBuffer.publish(ocs2::Policy());
@@ -405,10 +405,10 @@ bool LocomotionController::mpcUpdate(const RobotMeasurement& m) {
   Eigen::VectorXd X(State::kAugmentedStateDim);
   toSwitchedModelState(d.q, d.v, X.head<24>());
   X.tail<24>() = d.adapter.filterState();
-  std::array<bool, 4> contacts{{true, true, true, true}};
+  std::array<bool, 4> contacts{{false, false, false, false}};
   {
     std::lock_guard<std::mutex> lock(d.stateMutex);
-    contacts = d.sharedInitialContacts;
+    contacts = d.sharedEarlyContacts;
   }
   d.publishMpcState(m.time, X, contacts);
   while (d.nextMpcTime <= m.time + 1e-9) {
@@ -422,6 +422,7 @@ bool LocomotionController::mpcUpdate() {
   std::lock_guard<std::mutex> mpcLock(d.mpcMutex);
   const auto start = Clock::now();
   double t = 0.0;
+  std::array<bool, 4> early{{false, false, false, false}};
   {
     std::lock_guard<std::mutex> lock(d.stateMutex);
     if (!d.sharedValid) {
@@ -429,7 +430,10 @@ bool LocomotionController::mpcUpdate() {
     }
     d.mpcStartState = d.sharedState;
     t = d.sharedTime;
+    early = d.sharedEarlyContacts;
   }
+  const bool reportEarly = settings_.reportEarlyContacts &&
+                           std::any_of(early.begin(), early.end(), [](bool e) { return e; });
   locomotion::TwistCommand command;
   {
     std::lock_guard<std::mutex> lock(d.requestMutex);
@@ -446,7 +450,8 @@ bool LocomotionController::mpcUpdate() {
   ocs2::MpcUpdate update;
   std::string error;
   try {
-    update = d.mpc->update(t, d.mpcStartState, command);
+    update = reportEarly ? d.mpc->update(t, d.mpcStartState, command, early)
+                         : d.mpc->update(t, d.mpcStartState, command);
   } catch (const std::exception& e) {
     error = e.what();
   }
@@ -464,6 +469,7 @@ bool LocomotionController::mpcUpdate() {
   const double elapsed = millisecondsSince(start);
   std::lock_guard<std::mutex> lock(d.statsMutex);
   ++d.counts.mpcUpdates;
+  d.counts.earlyContactReports += reportEarly ? 1 : 0;
   if (!published) {
     ++d.counts.mpcFailures;
   }
@@ -590,7 +596,11 @@ void LocomotionController::Impl::tickImpl(const RobotMeasurement& m,
                         s.contactEvents.regainVelocity, reference, jacobian);
     }
     // The MPC plans from the state before this tick: [x(t); s(t)].
-    publishMpcState(m.time, adapter.augmentedState(), events.mpcInitialContacts);
+    std::array<bool, 4> early{};
+    for (std::size_t leg = 0; leg < 4; ++leg) {
+      early[leg] = events.events[leg] == ContactEvent::kEarlyContact;
+    }
+    publishMpcState(m.time, adapter.augmentedState(), early);
   } else {
     mode = TickMode::kStanceHold;
     if (!holding) {
@@ -624,7 +634,7 @@ void LocomotionController::Impl::tickImpl(const RobotMeasurement& m,
     adapter.resetFilterState(filterState);
     toSwitchedModelState(q, v, holdState.head<24>());
     holdState.tail<24>() = filterState;
-    publishMpcState(m.time, holdState, {{true, true, true, true}});
+    publishMpcState(m.time, holdState, {{false, false, false, false}});
   }
 
   std::lock_guard<std::mutex> lock(statsMutex);

@@ -182,15 +182,16 @@ void printResult(const char* name, const WalkResult& r) {
       "max tilt %.3f rad, mean sum Fz %.1f N, max |F| %.1f N, stance |Ft| > 0.7 Fz %ld/%ld, mean "
       "|Fz - Fz_ref| %.1f N, swing feet in contact %ld/%ld\n  mpc updates %ld failures %ld (after "
       "1 s: %ld), policy ticks %ld, hold "
-      "%ld/%ld, wbc failures %ld, regain %ld early %ld ignored %ld\n  mpc total %.2f/%.2f ms, "
+      "%ld/%ld, wbc failures %ld, regain %ld early %ld (MPC told %ld) ignored %ld\n  mpc total "
+      "%.2f/%.2f ms, "
       "tick %.3f/%.3f ms, wbc %.3f/%.3f ms (median/p99)\n",
       name, r.fell, r.fellAt, r.distanceInLastPhase, r.maxLateral, r.minBaseHeight, r.maxTilt,
       r.meanTotalVerticalForce, r.maxFootForce, r.outsideFrictionCone, r.stanceSamples,
       r.meanVerticalForceError, r.swingFootInContactTicks, r.swingTicks, s.mpcUpdates,
       s.mpcFailures, r.mpcFailuresAfterFirstSecond, s.policyTicks, s.noPolicyTicks,
       s.stalePolicyTicks, s.wbcFailures, s.regainContactTicks, s.earlyContactTicks,
-      s.ignoredContactTicks, s.mpcTotal.medianMs, s.mpcTotal.p99Ms, s.tick.medianMs, s.tick.p99Ms,
-      s.wbc.medianMs, s.wbc.p99Ms);
+      s.earlyContactReports, s.ignoredContactTicks, s.mpcTotal.medianMs, s.mpcTotal.p99Ms,
+      s.tick.medianMs, s.tick.p99Ms, s.wbc.medianMs, s.wbc.p99Ms);
 }
 
 TEST(LocomotionControllerWalk, StandsWithTheMpc) {
