@@ -249,11 +249,13 @@ TEST(ScenarioDefinition, DefaultsCommandsAndBadOptions) {
   EXPECT_DOUBLE_EQ(flat.speed, 0.5);
   EXPECT_DOUBLE_EQ(flat.goalDistance, 10.0);
   EXPECT_TRUE(flat.groundPlaneSteppable);
-  // Stand first, walk, stop at the goal, then stance gait.
+  // Stand first, step in place, walk, stop at the goal, then stance gait.
   EXPECT_EQ(flat.commandAt(0.1, INFINITY).gait, "stance");
   EXPECT_EQ(flat.commandAt(0.1, INFINITY).forwardSpeed, 0.0);
   EXPECT_EQ(flat.commandAt(1.0, INFINITY).gait, "trot");
-  EXPECT_EQ(flat.commandAt(1.0, INFINITY).forwardSpeed, 0.5);
+  EXPECT_EQ(flat.commandAt(1.0, INFINITY).forwardSpeed, 0.0);
+  EXPECT_EQ(flat.commandAt(1.6, INFINITY).gait, "trot");
+  EXPECT_EQ(flat.commandAt(1.6, INFINITY).forwardSpeed, 0.5);
   EXPECT_EQ(flat.commandAt(21.0, 20.5).forwardSpeed, 0.0);
   EXPECT_EQ(flat.commandAt(21.0, 20.5).gait, "trot");
   EXPECT_EQ(flat.commandAt(21.6, 20.5).gait, "stance");

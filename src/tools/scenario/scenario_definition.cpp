@@ -73,6 +73,9 @@ ScenarioCommand ScenarioSpec::commandAt(double t, double goalReachedAt) const {
     return command;  // stance, zero twist
   }
   command.gait = gait;
+  if (t < settleTime + inPlaceTime) {
+    return command;  // stepping in place first
+  }
   if (t < goalReachedAt) {
     command.forwardSpeed = speed;
   } else if (t >= goalReachedAt + 0.5 * stopTime) {
@@ -180,10 +183,10 @@ ScenarioSpec makeScenario(const ScenarioOptions& options) {
   require(spec.massError >= 0.0 && spec.massError <= 0.5, "--mass-error must be in [0, 0.5]");
 
   const double walkTime = spec.goalDistance > 0.0 ? spec.goalDistance / std::abs(spec.speed) : 8.0;
-  spec.duration =
-      options.duration > 0.0
-          ? options.duration
-          : (spec.walking ? spec.settleTime + 1.5 * walkTime + 2.0 + spec.stopTime : 5.0);
+  spec.duration = options.duration > 0.0 ? options.duration
+                                         : (spec.walking ? spec.settleTime + spec.inPlaceTime +
+                                                               1.5 * walkTime + 2.0 + spec.stopTime
+                                                         : 5.0);
   require(std::isfinite(spec.duration) && spec.duration <= 3600.0,
           "--duration must be in (0, 3600] s");
 

@@ -57,8 +57,10 @@ struct ScenarioSpec {
   /// 0: none (the run lasts `duration`).
   double goalDistance = 0.0;
   double settleTime = 0.5;  ///< standing (gait "stance") before the command starts [s]
-  double stopTime = 2.0;    ///< run on for this long after the goal is reached [s]
-  double duration = 10.0;   ///< simulated time limit [s]
+  /// Then the walking gait in place (zero twist) before the speed is commanded [s].
+  double inPlaceTime = 1.0;
+  double stopTime = 2.0;   ///< run on for this long after the goal is reached [s]
+  double duration = 10.0;  ///< simulated time limit [s]
   std::vector<Push> pushes;
   /// The simulated robot is heavier than the controller's model: model mass = (1 - massError)
   /// simulated mass (a payload on the base).
