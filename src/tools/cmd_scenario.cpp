@@ -65,6 +65,7 @@ int runNamedScenario(const std::string& name, const std::vector<std::string>& ar
                    "default 0.1)");
   parser.addString("log", "", "write a CSV time series (one row per 2.5 ms tick) to this file");
   parser.addFlag("perfect-terrain", "terrain model from the ground-truth scene (no perception)");
+  parser.addFlag("blind", "debugging: no terrain at all (the controller's flat fallback)");
   parser.addDouble("mpc-rate", 100.0, "Hz", "MPC update rate, 15..400 (whole ticks of 2.5 ms)");
   parser.addString("controller", "",
                    "mpc (MPC + WBC) | stand (joint PD); default: stand for 'stand', else mpc");
@@ -136,6 +137,10 @@ int runNamedScenario(const std::string& name, const std::vector<std::string>& ar
   LoopSettings settings;
   settings.mpcRate = mpcRate;
   settings.perfectTerrain = parser.getFlag("perfect-terrain");
+  settings.blind = parser.getFlag("blind");
+  if (settings.blind && settings.perfectTerrain) {
+    throw UsageError("--blind and --perfect-terrain exclude each other");
+  }
   settings.simConfig = parser.getString("config");
   settings.perceptionConfig = parser.getString("perception-config");
   settings.substeps = substeps;

@@ -84,6 +84,10 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
   if (!(settings.mpcRate >= 15.0 && settings.mpcRate <= 400.0)) {
     throw std::invalid_argument("--mpc-rate must be in [15, 400] Hz");
   }
+  if (settings.blind && settings.perfectTerrain) {
+    throw std::invalid_argument("--blind and --perfect-terrain exclude each other");
+  }
+  const bool perceive = !settings.blind && !settings.perfectTerrain;
   const auto progress = [&settings, &spec](const std::string& message) {
     if (settings.progress) {
       std::cerr << "[pmpc scenario " << spec.name << "] " << message << std::endl;
@@ -98,7 +102,7 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
   if (settings.substeps > 0) {
     simSettings.sim.substeps = settings.substeps;
   }
-  if (settings.perfectTerrain) {
+  if (!perceive) {
     simSettings.sim.depthSensors.clear();  // nothing would read them
   }
   const sim::RobotSetup robot = sim::loadRobotSetup();
@@ -178,7 +182,9 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
 
   progress("running " + std::to_string(spec.duration) + " s of simulated time (MPC every " +
            std::to_string(mpcEvery) + " ticks" +
-           (settings.perfectTerrain ? ", perfect terrain" : ", perception from depth sensors") +
+           (settings.perfectTerrain
+                ? ", perfect terrain"
+                : (settings.blind ? ", blind (no terrain)" : ", perception from depth sensors")) +
            ")");
   const cli::Stopwatch loopTimer;
   long tick = 0;
@@ -224,7 +230,7 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
       simMs.push_back(timer.elapsedMs());
     }
 
-    if (!settings.perfectTerrain) {
+    if (perceive) {
       const cli::Stopwatch timer;
       perceptionLoop.fuse(obs->depthClouds, obs->basePosition);
       perception::TerrainModelPtr terrain = perceptionLoop.update(obs->time, obs->basePosition);
@@ -366,6 +372,7 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
   j["speed_mps"] = spec.speed;
   j["ground"] = spec.ground;
   j["perfect_terrain"] = settings.perfectTerrain;
+  j["blind"] = settings.blind;
   j["mpc_rate_hz"] = 1.0 / mpcPeriod;
   j["mass_error"] = spec.massError;
   j["pushes"] = spec.pushes.size();

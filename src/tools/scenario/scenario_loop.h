@@ -19,8 +19,11 @@
 namespace pmpc::scenario {
 
 struct LoopSettings {
-  double mpcRate = 100.0;        ///< [Hz], 15..400; updateMpc every round(400 / rate) ticks
-  bool perfectTerrain = false;   ///< TerrainModel from the scene instead of the sensors
+  double mpcRate = 100.0;       ///< [Hz], 15..400; updateMpc every round(400 / rate) ticks
+  bool perfectTerrain = false;  ///< TerrainModel from the scene instead of the sensors
+  /// No terrain at all (debugging): the controller never gets a snapshot and plans on its flat
+  /// fallback; the sensors are off. Excludes perfectTerrain.
+  bool blind = false;
   std::string simConfig;         ///< sim.yaml ("" = config/sim.yaml)
   std::string perceptionConfig;  ///< perception.yaml ("" = config/perception.yaml)
   int substeps = 0;              ///< physics steps per control period (0: from sim.yaml)
