@@ -18,6 +18,9 @@
 #include <vector>
 
 #include "closed_loop_fixture.h"
+#include "perceptive_mpc/locomotion/terrain_from_height_field.h"
+#include "perceptive_mpc/pmpc_paths.h"
+#include "pmpc_perception/perception_params.h"
 
 namespace pmpc::control {
 namespace {
@@ -52,13 +55,19 @@ struct WalkResult {
 };
 
 WalkResult walk(const std::vector<Phase>& phases, const std::string& logPath,
-                const std::string& ground = "hard",
-                StateSource source = StateSource::kGroundTruth) {
+                const std::string& ground = "hard", StateSource source = StateSource::kGroundTruth,
+                bool terrainModel = false) {
   testing::StandingWorld setup = testing::makeStandingWorld(ground);
   setup.controllerSettings.stateSource = source;
   sim::SimWorld* world = setup.world.get();
   const LocomotionControllerSettings& settings = setup.controllerSettings;
   LocomotionController controller(settings);
+  if (terrainModel) {  // the flat ground as a segmented terrain model with SDF (perfect terrain)
+    const auto params = perception::loadPerceptionParams(std::string(paths::kSourceDir) +
+                                                         "/config/perception.yaml");
+    controller.setTerrain(locomotion::terrainFromHeightField(
+        [](double, double) { return 0.0; }, Eigen::Vector4d(-2.0, -2.0, 6.0, 2.0), 0.04, params));
+  }
   controller.reset(groundTruth(world->observation()));
 
   std::ofstream log;
@@ -294,6 +303,20 @@ void expectWalks(const WalkResult& r, double speed, double walkDuration) {
 TEST(LocomotionControllerWalk, StartsWalkingFromStance) {
   const WalkResult r = walk({{1.0, "stance", 0.0}, {3.0, "trot", 0.5}}, logPath("start"));
   printResult("start", r);
+  expectWalks(r, 0.5, 3.0);
+}
+
+// Same start on the flat ground given as a terrain model (segmented plane + SDF), as
+// `pmpc scenario flat --perfect-terrain` does. DISABLED: falls at ~2.4 s with SQP line-search
+// failures. Found so far: (1) the FOOT frames sit 7.5 mm above the sole (URDF: foot sphere
+// r = 0.03 m centred 0.0225 m above the frame), so a terrain model at the true ground height
+// plans footholds 7.5 mm into the ground (the flat fallback plane is taken at the measured feet
+// and is consistent); with the plane raised by 7.5 mm the MPC failures disappear but it still
+// falls at 2.2 s; (2) with the SDF collision term off as well it walks to ~3.8 s.
+TEST(LocomotionControllerWalk, DISABLED_StartsWalkingOnATerrainModel) {
+  const WalkResult r = walk({{1.0, "stance", 0.0}, {3.0, "trot", 0.5}}, logPath("terrain"), "hard",
+                            StateSource::kGroundTruth, true);
+  printResult("terrain", r);
   expectWalks(r, 0.5, 3.0);
 }
 
