@@ -25,8 +25,10 @@ std::vector<std::vector<int>> findPlanesRansac(const std::vector<Eigen::Vector3d
   for (std::size_t i = 0; i < points.size(); ++i) {
     remaining[i] = static_cast<int>(i);
   }
-  // Degenerate (collinear) samples are expected on grid data; PCL would warn about each one.
-  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+  // Degenerate (collinear) samples are expected on grid data; PCL reports each one at L_ERROR
+  // ("Sample points too similar or collinear"), thousands per scan on stepping stones. Our
+  // own code reports real failures, so PCL's console stays silent here.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   const int minInliers = std::max(3, params.minInliers);
   while (static_cast<int>(planes.size()) < params.maxPlanes &&
          static_cast<int>(remaining.size()) >= minInliers) {
