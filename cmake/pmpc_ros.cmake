@@ -87,8 +87,9 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/ros/controller_node_rate.test
                 DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
     # test/ros/stepping_stones_walk.test (lockstep, headless: >= 3 m without a fall in sim time)
-    # is DISABLED until LocomotionController walks in the simulator (LOOP-CTRL's walk test in
-    # test/control passing); enable it with:
+    # is DISABLED until LocomotionController walks the stepping stones with perception in the
+    # loop (LOOP-CTRL's walk test covers flat ground only; the headless lockstep demo run of
+    # 2026-12-15 09:24 UTC fell after 1.1 s of sim time, 0.54 m). Enable it with:
     #   add_rostest(test/ros/stepping_stones_walk.test
     #               DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
   endif()
