@@ -30,11 +30,19 @@ torque_limits:
   mu: 1.0
   delta: 1.0
 collision:
-  enabled: true              # (6.23), rows only when the terrain snapshot has an SDF
+  # (6.23), rows only when the terrain snapshot has an SDF. OFF by default: with the knee and
+  # swing-foot rows on, the closed-loop trot on a terrain model falls (pmpc scenario flat
+  # --distance 2: perception 4.6 s with mu 0.01; --perfect-terrain 3.7 s with mu 2.5, 4.2 s with
+  # 0.1, walks with 0.01; knee rows alone at mu 2.5: 4.5 s). Open issue (see the commit message).
+  enabled: false
   knee_radius: 0.08          # [m]
   foot_radius: 0.0           # [m] point feet
   mid_swing_margin: 0.04     # [m]
-  mu: 2.5
+  swing_feet: true           # foot rows while in swing (knees always)
+  # mu 0.01, not DESIGN.md's 2.5: with 2.5 (and still with 0.1) the closed-loop flat trot on a
+  # terrain model falls within 2-3 s of walking (SQP line-search failures, then diverging plans);
+  # 0.01 walks (pmpc scenario flat --perfect-terrain --distance 2).
+  mu: 0.01
   delta: 0.005
 
 swing_kp: 3.0                # [1/s] normal-direction swing velocity tracking (6.25 ff.)
@@ -63,3 +71,6 @@ references:
   kinematic_weight: 1.0      # w_kin of (6.13)
   max_leg_extension: 0.62    # [m]
   velocity_feedback_gain: 1.0  # scales sqrt(h/g) in (6.12)
+  # FOOT frame above the contact surface at contact [m]: ANYmal C URDF foot sphere r 0.03 m
+  # centred 0.0225 m above the frame. Foothold / swing targets from the terrain are lifted by it.
+  foot_contact_offset: 0.0075

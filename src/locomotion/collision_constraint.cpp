@@ -28,14 +28,16 @@ CollisionConstraint::CollisionConstraint(std::shared_ptr<const LocomotionModel> 
 int CollisionConstraint::numConstraints(const ocs2::StageInfo& info) const {
   if (!sdfOf(references_.get()))
     return 0;
-  return kNumLegs + (kNumLegs - numContacts(info.mode));
+  return kNumLegs + (settings_.swingFeet ? kNumLegs - numContacts(info.mode) : 0);
 }
 
 double CollisionConstraint::swingFootRelaxation(const FootPhase& phase, double t) const {
   const double s =
       std::clamp((t - phase.start) / std::max(phase.end - phase.start, 1e-6), 0.0, 1.0);
   const double bump = settings_.midSwingMargin * 4.0 * s * (1.0 - s);
-  const double belowMap = std::min(0.0, phase.liftoffClearance);
+  // A foot lifting off closer to the map than its sphere radius (perceived terrain above the
+  // real one) starts relaxed by that much and is guided out along a cubic (6.23).
+  const double belowMap = std::min(0.0, phase.liftoffClearance - settings_.footRadius);
   return bump + belowMap * (1.0 - 3.0 * s * s + 2.0 * s * s * s);
 }
 
@@ -83,7 +85,7 @@ void CollisionConstraint::evaluate(const ocs2::StageInfo& info, const ocs2::vect
   for (int l = 0; l < kNumLegs; ++l) {
     const auto li = static_cast<std::size_t>(l);
     addSphere(robot_->kneeFrames[li], settings_.kneeRadius);
-    if (!inContact(info.mode, l)) {
+    if (settings_.swingFeet && !inContact(info.mode, l)) {
       const FootPhase& phase = feet.phaseAt(l, info.time);
       // At a phase boundary the schedule may already be in contact: no swing relaxation.
       addSphere(

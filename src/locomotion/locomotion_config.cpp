@@ -54,6 +54,7 @@ LocomotionSettings loadLocomotionSettings(const std::string& filePath) {
     s.collision.kneeRadius = n.getDouble("knee_radius", {0.0, 0.5});
     s.collision.footRadius = n.getDouble("foot_radius", {0.0, 0.2});
     s.collision.midSwingMargin = n.getDouble("mid_swing_margin", {0.0, 0.3});
+    s.collision.swingFeet = n.getBool("swing_feet");
     s.collisionMu = n.getDouble("mu", kPositive);
     s.collisionDelta = n.getDouble("delta", kPositive);
     n.finish();
@@ -86,6 +87,7 @@ LocomotionSettings loadLocomotionSettings(const std::string& filePath) {
     r.kinematicWeight = n.getDouble("kinematic_weight", {0.0, 1e6});
     r.maxLegExtension = n.getDouble("max_leg_extension", {0.1, 1.5});
     r.velocityFeedbackGain = n.getDouble("velocity_feedback_gain", {0.0, 10.0});
+    r.footContactOffset = n.getDouble("foot_contact_offset", {0.0, 0.1});
     n.finish();
   }
   root.finish();

@@ -88,6 +88,10 @@ ReferenceGenerator::ReferenceGenerator(std::shared_ptr<const LocomotionModel> ro
 }
 
 namespace {
+/// Clearance of a standing foot inside its own foothold half-spaces [m]: above the foothold
+/// barrier's delta (config/locomotion.yaml: 0.005), so the barrier is in its log branch.
+constexpr double kStanceFootholdMargin = 0.01;
+
 struct BasePose {
   double x, y, yaw;
 };
@@ -148,6 +152,12 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
   if (!terrain)
     terrainInterface.countFallback();
   const bool hasRegions = terrain && !terrain->regions.empty();
+  // Foot targets are FOOT frame positions: the terrain surface lifted by the contact offset.
+  // The fallback plane is already at the measured FOOT frames (no offset on top).
+  const double footOffset = settings_.footContactOffset;
+  auto footHeight = [&](double fx, double fy) {
+    return terrain ? terrainHeight(terrain, fallback - footOffset, fx, fy) + footOffset : fallback;
+  };
 
   // Base pose extrapolated with the (filtered) twist from the measured pose.
   const Eigen::Vector3d euler0 = x.segment<3>(S::kEuler);
@@ -175,7 +185,7 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
     const double c = std::cos(p.yaw), s = std::sin(p.yaw);
     const double fx = p.x + c * off.x() - s * off.y();
     const double fy = p.y + s * off.x() + c * off.y();
-    return Eigen::Vector3d(fx, fy, terrainHeight(terrain, fallback, fx, fy));
+    return Eigen::Vector3d(fx, fy, footHeight(fx, fy));
   };
 
   // Measured vs commanded horizontal velocity in world (6.12).
@@ -222,11 +232,17 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
     if (!region)
       return;
     const auto proj = perception::projectOntoRegions(terrain->regions, nominal, penalty);
-    foothold = proj ? proj->point : nominal;
     phase.halfSpaceA = region->A;
     phase.halfSpaceB = region->b;
     phase.regionIndex = region->regionIndex;
     phase.touchdownNormal = terrain->regions[static_cast<std::size_t>(region->regionIndex)].normal;
+    // The projection lies on the region's plane; the FOOT frame stands offset along the normal
+    // of the plane it lands on (the half-space rows contain the normal: unaffected).
+    if (proj) {
+      const Eigen::Vector3d& n =
+          terrain->regions[static_cast<std::size_t>(proj->regionIndex)].normal;
+      foothold = proj->point + footOffset * n;
+    }
   };
 
   for (int l = 0; l < kNumLegs; ++l) {
@@ -259,12 +275,21 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
             Eigen::Vector3d ignored;
             project(feetNow[li], l, t0, phase, ignored);
           }
+          // The standing foot cannot move: half-spaces (6.21) it already violates (it landed
+          // early or off the planned polygon) are moved out to contain it with a margin, or
+          // the barrier would fight the contact constraints for the rest of the stance.
+          if (phase.halfSpaceB.size() > 0) {
+            const Eigen::VectorXd h = phase.halfSpaceA * feetNow[li] + phase.halfSpaceB;
+            for (Eigen::Index r = 0; r < h.size(); ++r)
+              if (h[r] < kStanceFootholdMargin)
+                phase.halfSpaceB[r] += kStanceFootholdMargin - h[r];
+          }
         } else {
           const double mid = 0.5 * (phase.start + std::min(phase.end, scheduleEnd));
           Eigen::Vector3d nominal = hipNominalFoothold(l, mid);
           if (firstUpcoming) {
             nominal += feedback;
-            nominal.z() = terrainHeight(terrain, fallback, nominal.x(), nominal.y());
+            nominal.z() = footHeight(nominal.x(), nominal.y());
             firstUpcoming = false;
           }
           // Foothold of a swing past its middle stays frozen (section 6.4.6).
@@ -314,7 +339,7 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
       double highest = std::max(p.liftoff.z(), p.touchdown.z());
       for (int i = 1; i < 10; ++i) {
         const Eigen::Vector3d q = p.liftoff + (p.touchdown - p.liftoff) * (i / 10.0);
-        highest = std::max(highest, terrainHeight(terrain, fallback, q.x(), q.y()));
+        highest = std::max(highest, footHeight(q.x(), q.y()));
       }
       if (terrain && !terrain->sdf.empty())
         p.liftoffClearance = terrain->sdf.value(p.liftoff);

@@ -38,7 +38,8 @@ TEST(LocomotionConfig, ShippedFileHasTheDesignValues) {
   EXPECT_DOUBLE_EQ(s.frictionDelta, 5.0);
   EXPECT_DOUBLE_EQ(s.footholdMu, 0.1);
   EXPECT_DOUBLE_EQ(s.footholdDelta, 0.005);
-  EXPECT_DOUBLE_EQ(s.collisionMu, 2.5);
+  // Collision mu: 0.01 instead of DESIGN.md's 2.5 (closed-loop finding, config/locomotion.yaml).
+  EXPECT_DOUBLE_EQ(s.collisionMu, 0.01);
   EXPECT_DOUBLE_EQ(s.collisionDelta, 0.005);
   EXPECT_DOUBLE_EQ(s.jointMu, 0.1);
   EXPECT_DOUBLE_EQ(s.jointDelta, 0.01);
@@ -46,6 +47,8 @@ TEST(LocomotionConfig, ShippedFileHasTheDesignValues) {
   EXPECT_DOUBLE_EQ(s.torqueDelta, 1.0);
   EXPECT_DOUBLE_EQ(s.collision.kneeRadius, 0.08);
   EXPECT_DOUBLE_EQ(s.collision.midSwingMargin, 0.04);
+  EXPECT_TRUE(s.collision.swingFeet);
+  EXPECT_DOUBLE_EQ(s.references.footContactOffset, 0.0075);
   EXPECT_DOUBLE_EQ(s.references.liftoffSpeed, 0.2);
   EXPECT_DOUBLE_EQ(s.references.touchdownSpeed, 0.4);
   // The shipped tracking weights are the documented defaults of TrackingWeights.

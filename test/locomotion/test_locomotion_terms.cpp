@@ -412,3 +412,41 @@ TEST(LoopshapedBarrierCost, MatchesTheGenericBarrierOfTheLoopshapedProblem) {
     }
   }
 }
+
+// Foot targets are FOOT frame positions, 7.5 mm above the sole (URDF: foot sphere r = 0.03 m
+// centred 0.0225 m above the frame): on a terrain model of flat ground at z = 0 every upcoming
+// touch-down is planned at 0.03 - 0.0225 m; on the fallback plane (taken at the measured FOOT
+// frames) at the fallback height itself, without the offset on top.
+TEST(ReferenceGenerator, TouchdownsAreTheFootFrameAboveTheTerrainAndAtTheFallbackPlane) {
+  const double soleOffset = 0.03 - 0.0225;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(24);
+  x[S::kPosition + 2] = robot()->description.nominalBaseHeight;
+  x.segment<12>(S::kJoints) = robot()->description.nominalJointAngles;
+  const ocs2::ModeSchedule modes = GaitSchedule(0.0, makeGait("trot")).modeSchedule(0.0, 2.0);
+  // Without a terrain the fallback plane is the lowest measured FOOT frame (forward kinematics).
+  const auto& m = *robot()->model;
+  pmpc::model::Data data(m);
+  pmpc::model::forwardKinematics(m, data, toModelConfiguration(x));
+  double lowestFoot = 1e9;
+  for (int l = 0; l < 4; ++l)
+    lowestFoot = std::min(lowestFoot, pmpc::model::framePlacement(
+                                          m, data, robot()->footFrames[static_cast<std::size_t>(l)])
+                                          .translation.z());
+  for (const bool withTerrain : {true, false}) {
+    ReferenceGenerator gen(robot(), ReferenceSettings{});
+    TerrainInterface terrain;
+    if (withTerrain)
+      terrain.setTerrain(sdfTerrain(0.0));
+    const auto out = gen.update(0.0, 1.0, x, TwistCommand{0.1, 0.0, 0.0}, modes, terrain);
+    int touchdowns = 0;
+    for (int l = 0; l < 4; ++l) {
+      for (const FootPhase& p : out.feet->legs[static_cast<std::size_t>(l)]) {
+        if (p.contact && p.start > 0.0 && p.start < 1.0) {
+          EXPECT_NEAR(p.touchdown.z(), withTerrain ? soleOffset : lowestFoot, 1e-9) << "leg " << l;
+          ++touchdowns;
+        }
+      }
+    }
+    EXPECT_GE(touchdowns, 4);
+  }
+}

@@ -11,6 +11,8 @@ struct CollisionSettings {
   double kneeRadius = 0.08;      ///< r_c of the knee spheres [m] (DESIGN.md)
   double footRadius = 0.0;       ///< point feet
   double midSwingMargin = 0.04;  ///< clearance required of a swing foot at mid-swing [m]
+  /// Rows for the swing feet too (thesis 6.4.7), not only the knees.
+  bool swingFeet = true;
 };
 
 /// SDF collision avoidance (6.23), h_c = d_SDF(p_c) - r_c - d_min(t) >= 0, for the 4 knees

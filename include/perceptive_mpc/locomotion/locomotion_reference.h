@@ -73,6 +73,12 @@ struct ReferenceSettings {
   double kinematicWeight = 1.0;       ///< w_kin of (6.13)
   double maxLegExtension = 0.62;      ///< hip-to-foothold distance beyond which f_kin grows [m]
   double velocityFeedbackGain = 1.0;  ///< scales sqrt(h/g) in (6.12)
+  /// Height of the FOOT frame above the contact surface when the foot stands on it [m]. The
+  /// ANYmal C URDF puts the foot sphere (r = 0.03 m) 0.0225 m above the FOOT frame, so the frame
+  /// is 7.5 mm above the sole. Every foot target taken from the terrain (footholds, swing
+  /// apexes, touch-downs) is this far above the surface along its normal, the same as the
+  /// measured feet that the flat fallback plane is taken at.
+  double footContactOffset = 0.0075;
 };
 
 /// Output of one reference update.
