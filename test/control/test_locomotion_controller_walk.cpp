@@ -307,12 +307,11 @@ TEST(LocomotionControllerWalk, StartsWalkingFromStance) {
 }
 
 // Same start on the flat ground given as a terrain model (segmented plane + SDF), as
-// `pmpc scenario flat --perfect-terrain` does. DISABLED: falls at ~2.4 s with SQP line-search
-// failures. Found so far: (1) the FOOT frames sit 7.5 mm above the sole (URDF: foot sphere
-// r = 0.03 m centred 0.0225 m above the frame), so a terrain model at the true ground height
-// plans footholds 7.5 mm into the ground (the flat fallback plane is taken at the measured feet
-// and is consistent); with the plane raised by 7.5 mm the MPC failures disappear but it still
-// falls at 2.2 s; (2) with the SDF collision term off as well it walks to ~3.8 s.
+// `pmpc scenario flat --perfect-terrain` does. DISABLED: still falls (tilt) at 3.38 s, 2.4 s
+// after the direct stance -> 0.5 m/s start, although the foot contact offset is fixed
+// (references.foot_contact_offset) and the SDF collision term is off (config/locomotion.yaml);
+// `pmpc scenario flat --perfect-terrain`, which trots in place for 1 s first, passes. Remaining
+// difference to the blind start that passes: foothold half-spaces (6.21) and the torso layer.
 TEST(LocomotionControllerWalk, DISABLED_StartsWalkingOnATerrainModel) {
   const WalkResult r = walk({{1.0, "stance", 0.0}, {3.0, "trot", 0.5}}, logPath("terrain"), "hard",
                             StateSource::kGroundTruth, true);
