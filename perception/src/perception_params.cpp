@@ -1,5 +1,7 @@
 #include "pmpc_perception/perception_params.h"
 
+#include <cmath>
+
 #include "perceptive_mpc/config/config_node.h"
 
 namespace pmpc::perception {
@@ -67,6 +69,16 @@ PerceptionParams loadPerceptionParams(const std::string& filePath) {
 
 PerceptionParams parsePerceptionParams(const std::string& text, const std::string& name) {
   return readParams(config::parseConfigString(text, name));
+}
+
+GridGeometry robotCentredGrid(const PerceptionParams& params) {
+  GridGeometry grid;
+  grid.resolution = params.resolution;
+  grid.rows = static_cast<int>(std::lround(params.mapLength / params.resolution));
+  grid.cols = grid.rows;
+  grid.origin = -0.5 * Eigen::Vector2d(grid.lengthX(), grid.lengthY());
+  grid.validate();
+  return grid;
 }
 
 }  // namespace pmpc::perception

@@ -50,22 +50,12 @@ Eigen::Isometry3d toIsometry(const geometry_msgs::Transform& transform) {
   return pose;
 }
 
-perception::GridGeometry robotCentredGrid(const perception::PerceptionParams& params) {
-  perception::GridGeometry grid;
-  grid.resolution = params.resolution;
-  grid.rows = static_cast<int>(std::lround(params.mapLength / params.resolution));
-  grid.cols = grid.rows;
-  grid.origin = -0.5 * Eigen::Vector2d(grid.lengthX(), grid.lengthY());
-  grid.validate();
-  return grid;
-}
-
 class PerceptionNode {
  public:
   PerceptionNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
       : params_(perception::loadPerceptionParams(
             stringParam(pnh, "perception_config", config::configPath("perception.yaml")))),
-        map_(robotCentredGrid(params_)),
+        map_(perception::robotCentredGrid(params_)),
         worldFrame_(stringParam(pnh, "world_frame", "odom")),
         robotFrame_(stringParam(pnh, "robot_frame", "base")),
         updatePeriod_(1.0 / doubleParam(pnh, "update_rate", 20.0, 0.1, 1000.0)),

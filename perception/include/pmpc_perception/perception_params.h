@@ -4,6 +4,7 @@
 
 #include "pmpc_perception/convex_region.h"
 #include "pmpc_perception/elevation_fusion.h"
+#include "pmpc_perception/grid_geometry.h"
 #include "pmpc_perception/plane_segmentation.h"
 #include "pmpc_perception/steppability.h"
 #include "pmpc_perception/torso_layer.h"
@@ -29,5 +30,9 @@ PerceptionParams loadPerceptionParams(const std::string& filePath);
 
 /// Same for YAML text in memory (`name` stands in for the file in messages).
 PerceptionParams parsePerceptionParams(const std::string& text, const std::string& name);
+
+/// The fused map's grid: a square of side params.mapLength at params.resolution, centred on the
+/// origin (the map is then moved with the robot). Shared by perception_node and pmpc scenario.
+GridGeometry robotCentredGrid(const PerceptionParams& params);
 
 }  // namespace pmpc::perception

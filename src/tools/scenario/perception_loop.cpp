@@ -8,24 +8,8 @@
 
 namespace pmpc::scenario {
 
-namespace {
-
-/// Square map of side params.mapLength centred on the origin (then moved with the robot), the
-/// grid the perception_node uses.
-perception::GridGeometry robotCentredGrid(const perception::PerceptionParams& params) {
-  perception::GridGeometry grid;
-  grid.resolution = params.resolution;
-  grid.rows = static_cast<int>(std::lround(params.mapLength / params.resolution));
-  grid.cols = grid.rows;
-  grid.origin = -0.5 * Eigen::Vector2d(grid.lengthX(), grid.lengthY());
-  grid.validate();
-  return grid;
-}
-
-}  // namespace
-
 PerceptionLoop::PerceptionLoop(const perception::PerceptionParams& params, const Settings& settings)
-    : params_(params), settings_(settings), map_(robotCentredGrid(params)) {
+    : params_(params), settings_(settings), map_(perception::robotCentredGrid(params)) {
   if (!(settings.updatePeriod > 0.0) || !(settings.sdfHalfWidth > 0.0) ||
       !(settings.sdfBelow + settings.sdfAbove > 0.0)) {
     throw std::invalid_argument("PerceptionLoop: update period and SDF box sizes must be > 0");
