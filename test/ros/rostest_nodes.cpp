@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iostream>
 #include <map>
 #include <set>
 #include <string>
@@ -27,6 +28,7 @@
 #include <Eigen/Geometry>
 
 #include "perceptive_mpc/FootContacts.h"
+#include "perceptive_mpc/MpcPlan.h"
 #include "perceptive_mpc/SegmentedTerrain.h"
 #include "perceptive_mpc/config/config_node.h"
 #include "perceptive_mpc/model/robot_description.h"
@@ -296,9 +298,9 @@ TEST(ControllerNode, AnswersEveryTickAt400HzOfSimTime) {
   EXPECT_TRUE(namedJoints) << "torque commands name the joints in canonical order";
 }
 
-// stepping_stones.launch in lockstep, headless: the controller walks at least 3 m forward
-// (odom, sim time) without a fall (base below 0.2 m or tilted more than 1 rad) within 20 s.
-TEST(WalkRun, SteppingStonesThreeMetersWithoutFall) {
+/// Odometry watcher of the walk runs: distance along x and a fall (base below 0.2 m or tilted more
+/// than 1 rad), in sim time from the first odometry message, until 3 m, a fall or 20 s.
+void expectWalksThreeMetersWithoutFall() {
   ros::NodeHandle nh;
   bool started = false;
   double x0 = 0.0, t0 = 0.0, distance = 0.0, simTime = 0.0;
@@ -325,6 +327,74 @@ TEST(WalkRun, SteppingStonesThreeMetersWithoutFall) {
   ASSERT_TRUE(spinUntil([&] { return fell || distance >= 3.0 || simTime > 20.0; }));
   EXPECT_FALSE(fell) << "fell after " << fallTime << " s of sim time, " << distance << " m";
   EXPECT_GE(distance, 3.0) << "walked " << distance << " m in " << simTime << " s of sim time";
+}
+
+// stepping_stones.launch in lockstep, headless: the controller walks at least 3 m forward
+// (odom, sim time) without a fall within 20 s.
+TEST(WalkRun, SteppingStonesThreeMetersWithoutFall) {
+  expectWalksThreeMetersWithoutFall();
+}
+
+// flat.launch in lockstep, headless, with perception in the loop: the same run on flat ground, so
+// the full ROS path (sim_node, perception_node, controller_node) walks in CI.
+TEST(WalkRun, FlatThreeMetersWithoutFall) {
+  expectWalksThreeMetersWithoutFall();
+}
+
+// sim_node in real time (slowed to half speed so a loaded 2-core CI machine keeps up) and
+// controller_node in real-time mode: the MPC runs in its own thread and the 400 Hz tick executes
+// whatever policy it has. Judged on content, not on timing: successive plans start at increasing
+// sim times (the MPC thread keeps replanning), every torque is finite, and the robot trotting in
+// place stays up for 3 s of sim time.
+TEST(ControllerNode, RealTimeModeReplansAndKeepsTheRobotUp) {
+  ros::NodeHandle nh;
+  std::vector<double> planStarts;
+  bool plansCarryStates = true;
+  ros::Subscriber plans = nh.subscribe<perceptive_mpc::MpcPlan>(
+      "mpc/plan", 100, [&](const perceptive_mpc::MpcPlan::ConstPtr& m) {
+        planStarts.push_back(m->header.stamp.toSec());
+        plansCarryStates = plansCarryStates && m->state_dim == 48 && !m->times.empty() &&
+                           m->states.size() == m->times.size() * m->state_dim;
+      });
+  bool allFinite = true;
+  std::size_t torqueMessages = 0;
+  ros::Subscriber torques = nh.subscribe<sensor_msgs::JointState>(
+      "joint_torques", 2000, [&](const sensor_msgs::JointState::ConstPtr& m) {
+        ++torqueMessages;
+        for (const double tau : m->effort) {
+          allFinite = allFinite && std::isfinite(tau);
+        }
+      });
+  double t0 = -1.0, simTime = 0.0, lowestBase = 1e9, maxTilt = 0.0;
+  ros::Subscriber odom =
+      nh.subscribe<nav_msgs::Odometry>("odom", 2000, [&](const nav_msgs::Odometry::ConstPtr& m) {
+        if (planStarts.empty()) {
+          return;  // judged from the first plan on (before it the sim's stand fallback holds)
+        }
+        const auto& p = m->pose.pose;
+        if (t0 < 0.0) {
+          t0 = m->header.stamp.toSec();
+        }
+        simTime = m->header.stamp.toSec() - t0;
+        lowestBase = std::min(lowestBase, p.position.z);
+        const Eigen::Quaterniond q(p.orientation.w, p.orientation.x, p.orientation.y,
+                                   p.orientation.z);
+        maxTilt = std::max(maxTilt, std::acos(std::clamp(q.toRotationMatrix()(2, 2), -1.0, 1.0)));
+      });
+  ASSERT_TRUE(spinUntil([&] { return simTime > 3.0 || lowestBase < 0.2; }))
+      << "no plan or no odometry: " << planStarts.size() << " plans, " << torqueMessages
+      << " torque messages";
+  std::cout << "real-time run: " << planStarts.size() << " plans over " << simTime
+            << " s of sim time, " << torqueMessages << " torque messages, lowest base "
+            << lowestBase << " m, max tilt " << maxTilt << " rad" << std::endl;
+  EXPECT_GT(lowestBase, 0.35) << "the robot fell";
+  EXPECT_LT(maxTilt, 0.5);
+  EXPECT_TRUE(allFinite);
+  EXPECT_TRUE(plansCarryStates);
+  ASSERT_GE(planStarts.size(), 3U);
+  EXPECT_TRUE(std::is_sorted(planStarts.begin(), planStarts.end()));
+  EXPECT_GT(planStarts.back(), planStarts.front() + 1.0)
+      << "the MPC thread stopped replanning after " << planStarts.size() << " plans";
 }
 
 // ------------------------------------------------------------------------------ perception_node
