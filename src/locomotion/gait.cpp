@@ -153,8 +153,13 @@ int GaitSchedule::modeAt(double time) const {
 }
 
 ocs2::ModeSchedule GaitSchedule::modeSchedule(double t0, double tf) const {
+  // Events within kEventTolerance after t0 count as passed (accumulated clock rounding, e.g.
+  // 2.2499999999999631 for an event at 2.25): the first mode must be read on the same side of
+  // them, or the mode before the skipped event is kept until the next different one (a whole
+  // extra half cycle of a trot, which made the closed-loop plan diverge).
+  constexpr double kEventTolerance = 1e-12;
   std::vector<double> times;
-  std::vector<int> modes{modeAt(t0)};
+  std::vector<int> modes{modeAt(t0 + kEventTolerance)};
   for (std::size_t s = segmentAt(t0); s < segments_.size(); ++s) {
     const Segment& seg = segments_[s];
     const double end = s + 1 < segments_.size() ? segments_[s + 1].startTime : tf;
@@ -165,7 +170,7 @@ ocs2::ModeSchedule GaitSchedule::modeSchedule(double t0, double tf) const {
     for (; cycleStart < std::min(end, tf); cycleStart += T) {
       for (std::size_t i = 0; i < seg.gait.modes.size(); ++i) {
         const double t = cycleStart + seg.gait.phases[i] * T;
-        if (t <= t0 + 1e-12 || t >= tf || t >= end - 1e-12)
+        if (t <= t0 + kEventTolerance || t >= tf || t >= end - kEventTolerance)
           continue;
         if (seg.gait.modes[i] == modes.back())
           continue;

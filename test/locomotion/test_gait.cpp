@@ -63,6 +63,23 @@ TEST(GaitSchedule, ModeScheduleMatchesSampledModes) {
     EXPECT_EQ(ms.modeAt(t), schedule.modeAt(t)) << t;
 }
 
+// Start times from an accumulated 400 Hz clock sit a few 1e-14 s before the events they should
+// coincide with (e.g. 2.2499999999999631 for 2.25). The schedule must still match the sampled
+// modes just after t0 (the closed loop lost a whole trot half cycle here).
+TEST(GaitSchedule, ModeScheduleFromAnAccumulatedClockMatchesSampledModes) {
+  GaitSchedule schedule(0.0, makeGait("stance"));
+  double clock = 0.0;
+  for (int tick = 0; tick < 1600; ++tick, clock += 0.0025) {
+    if (tick == 200 || tick == 600)
+      schedule.setGait(clock, makeGait("trot"));  // as the walk test: 0.5 s, 1.5 s
+    if (tick % 4 != 0 || tick < 600)
+      continue;
+    const auto ms = schedule.modeSchedule(clock, clock + 1.0);
+    for (double t = clock + 1e-6; t < clock + 1.0; t += 0.0037)
+      ASSERT_EQ(ms.modeAt(t), schedule.modeAt(t)) << "t0 " << clock << " t " << t;
+  }
+}
+
 TEST(GaitSchedule, GaitAndSpeedChangeWithoutJump) {
   GaitSchedule schedule(0.0, makeGait("trot"));
   const auto before = schedule.modeSchedule(0.2, 1.2);
