@@ -86,10 +86,8 @@ if(CATKIN_ENABLE_TESTING)
   if(PMPC_ROS_HAVE_CONTROLLER)
     add_rostest(test/ros/controller_node_rate.test
                 DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
-    # test/ros/controller_node_realtime.test (real-time mode, trot in place) is not registered
-    # yet: on this loaded 2-core VM (load 12) it fell in 5 of 6 runs. The lockstep loop at a
-    # 25 Hz MPC rate falls the same way (`pmpc scenario flat --blind --mpc-rate 25`: the plan
-    # diverges at 2.6 s), so the cause is the MPC at low update rates, not the real-time runtime.
+    add_rostest(test/ros/controller_node_realtime.test
+                DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
     add_rostest(test/ros/flat_walk.test
                 DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
     # test/ros/stepping_stones_walk.test (lockstep, headless: >= 3 m without a fall in sim time)

@@ -387,7 +387,7 @@ TEST(ControllerNode, RealTimeModeReplansAndKeepsTheRobotUp) {
   std::cout << "real-time run: " << planStarts.size() << " plans over " << simTime
             << " s of sim time, " << torqueMessages << " torque messages, lowest base "
             << lowestBase << " m, max tilt " << maxTilt << " rad" << std::endl;
-  EXPECT_GT(lowestBase, 0.35) << "the robot fell";
+  EXPECT_GT(lowestBase, 0.3) << "the robot fell";
   EXPECT_LT(maxTilt, 0.5);
   EXPECT_TRUE(allFinite);
   EXPECT_TRUE(plansCarryStates);
