@@ -15,57 +15,137 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 /// 1D distance transform with the cell-border metric (6.44), in cell units (f already divided by
-/// r^2):  out[p] = min_q f[q] + d(p, q),  d(p, q) = (|p - q| - 1/2)^2 for p != q, 0 for p = q.
+/// r^2), over one RUN of a line:  out[p] = min_q f[q] + d(p, q),  d(p, q) = (|p - q| - 1/2)^2 for
+/// p != q, 0 for p = q.
+///
+/// Both parts of the SDF have costs (6.42) that are zero on a set of cells (the columns reaching
+/// z for the distance to the solid, the columns below z for the distance to free space). A zero
+/// cost cell a between p and every cell beyond it dominates them: d(p, q) > d(p, a) for such q and
+/// f >= 0. So the transform of a line splits into independent runs of cells with non-zero cost,
+/// each closed by its zero neighbours (anchors, cost 0) where the line does not end there. The
+/// runs of the two parts are complementary, so one pass over a line transforms both.
+///
+/// The run starts at cell 0 of (h, f) and extends over the following cells on the same side of
+/// `layerZ` (above it for kInside, below it otherwise), at most `available` cells; its length m
+/// is returned. `leftAnchor`: cell -1 is a zero-cost neighbour; the right anchor is cell m if
+/// m < available. The result overwrites f[0, m).
+///
 /// For q < p the cost is the parabola centred at q evaluated at p - 1/2, for q > p evaluated at
-/// p + 1/2; evaluating the lower envelope of ALL parabolas at p -/+ 1/2 only over-estimates the
+/// p + 1/2; evaluating the lower envelope E of ALL parabolas at p -/+ 1/2 only over-estimates the
 /// wrong-side terms, so out[p] = min(f[p], E(p - 1/2), E(p + 1/2)) is exact. E is evaluated once
-/// at the n + 1 half-integer points. `halfInverse[d]` = 1 / (2 d) replaces the division.
-/// f must be finite (the SDF's costs are) and n >= 1. Runs in place (out = f): the envelope
-/// keeps its own copy of the costs it uses.
-void distanceTransform1d(const double* f, int n, double* out, const double* halfInverse,
-                         SdfLayerScratch& s) {
+/// at the m + 1 half-integer points. Centres are numbered from the left anchor (0; run cell p is
+/// centre p + 1), which keeps c^2 small and exact. `halfInverse[d]` = 1 / (2 d) replaces the
+/// division. f must be finite.
+template <bool kInside>
+int transformRun(const double* h, double layerZ, double* f, int available, bool leftAnchor,
+                 const double* halfInverse, SdfLayerScratch& s) {
   int* v = s.index.data();
   double* z = s.bound.data();
   double* g = s.offset.data();
   double* fv = s.centreCost.data();
-  // Lower envelope of the parabolas f[q] + (x - q)^2 (Felzenszwalb & Huttenlocher).
-  v[0] = 0;
-  g[0] = f[0];
-  fv[0] = f[0];
-  z[0] = -kInfinity;
+  const auto inRun = [layerZ](double height) {
+    return kInside ? height > layerZ : height < layerZ;
+  };
+  // Lower envelope of the parabolas f[c] + (x - c)^2 (Felzenszwalb & Huttenlocher). The top of
+  // the stack stays in registers.
   int k = 0;
-  double qq = 0.0;
-  for (int q = 1; q < n; ++q) {
-    qq += 2.0 * q - 1.0;  // q^2, exact in double
-    const double gq = f[q] + qq;
-    double bound = (gq - g[k]) * halfInverse[q - v[k]];
-    while (bound <= z[k]) {
-      --k;
-      bound = (gq - g[k]) * halfInverse[q - v[k]];
+  int c = 1;
+  double cc = 1.0;    // c^2, exact in double
+  double step = 3.0;  // (c + 1)^2 - c^2
+  if (leftAnchor) {
+    v[0] = 0;
+    g[0] = 0.0;
+    fv[0] = 0.0;
+  } else {
+    v[0] = 1;
+    g[0] = f[0] + 1.0;
+    fv[0] = f[0];
+    c = 2;
+    cc = 4.0;
+    step = 5.0;
+  }
+  z[0] = -kInfinity;
+  int topCentre = v[0];
+  double topOffset = g[0];
+  double topBound = -kInfinity;
+  const auto push = [&](int centre, double cost, double offset) {
+    double bound = (offset - topOffset) * halfInverse[centre - topCentre];
+    if (bound <= topBound) {
+      do {
+        --k;
+        topCentre = v[k];
+        topOffset = g[k];
+        topBound = z[k];
+        bound = (offset - topOffset) * halfInverse[centre - topCentre];
+      } while (bound <= topBound);
     }
     ++k;
-    v[k] = q;
-    g[k] = gq;
-    fv[k] = f[q];
+    v[k] = centre;
+    g[k] = offset;
+    fv[k] = cost;
     z[k] = bound;
+    topCentre = centre;
+    topOffset = offset;
+    topBound = bound;
+  };
+  // Run cell c - 1 has centre c; the run's cell 0 is in it by the caller's choice.
+  for (; c <= available && inRun(h[c - 1]); ++c) {
+    const double cost = f[c - 1];
+    push(c, cost, cost + cc);
+    cc += step;
+    step += 2.0;
+  }
+  const int m = c - 1;
+  if (m < available) {
+    push(m + 1, 0.0, cc);
   }
   z[k + 1] = kInfinity;
-  // Envelope at the half-integer points m - 1/2, fused with the three-way minimum.
+  // Envelope at the half-integer points x = p + 1/2 (between centres p and p + 1), fused with
+  // the three-way minimum; the current parabola stays in registers.
   int j = 0;
-  while (z[j + 1] < -0.5) {
+  double x = 0.5;
+  double nextBound = z[1];
+  while (nextBound < x) {
     ++j;
+    nextBound = z[j + 1];
   }
-  const double d0 = -0.5 - v[j];
-  double previous = fv[j] + d0 * d0;  // E(-1/2)
-  for (int m = 1; m <= n; ++m) {
-    const double x = m - 0.5;
-    while (z[j + 1] < x) {
-      ++j;
+  double centre = v[j];
+  double centreCost = fv[j];
+  double d = x - centre;
+  double previous = centreCost + d * d;  // E at the left border of run cell 0
+  for (int p = 0; p < m; ++p) {
+    x += 1.0;
+    if (nextBound < x) {
+      do {
+        ++j;
+        nextBound = z[j + 1];
+      } while (nextBound < x);
+      centre = v[j];
+      centreCost = fv[j];
     }
-    const double d = x - v[j];
-    const double current = fv[j] + d * d;
-    out[m - 1] = std::min({f[m - 1], previous, current});
+    d = x - centre;
+    const double current = centreCost + d * d;
+    f[p] = std::min({f[p], previous, current});
     previous = current;
+  }
+  return m;
+}
+
+/// Transforms one line (n cells, heights h, costs f = ((z - h) / r)^2, in place) of a z-layer:
+/// every maximal run of cells below z (distance to the solid) or above z (distance to free space)
+/// with its anchors. Cells with h == z are on the surface: 0 for both parts.
+void transformLine(const double* h, double layerZ, double* f, int n, const double* halfInverse,
+                   SdfLayerScratch& s) {
+  int p = 0;
+  while (p < n) {
+    if (h[p] > layerZ) {
+      p += transformRun<true>(h + p, layerZ, f + p, n - p, p > 0, halfInverse, s);
+    } else if (h[p] < layerZ) {
+      p += transformRun<false>(h + p, layerZ, f + p, n - p, p > 0, halfInverse, s);
+    } else {
+      f[p] = 0.0;
+      ++p;
+    }
   }
 }
 
@@ -125,14 +205,12 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
   const std::size_t layerSize = static_cast<std::size_t>(sizeX) * sizeY;
   heights_.resize(layerSize);
   double minHeight = kInfinity;
-  double maxHeight = -kInfinity;
   for (int i = 0; i < sizeX; ++i) {
     for (int j = 0; j < sizeY; ++j) {
       const double h = elevation(row0 + i, col0 + j);
       heights_[static_cast<std::size_t>(i) * sizeY + j] = h;
       if (std::isfinite(h)) {
         minHeight = std::min(minHeight, h);
-        maxHeight = std::max(maxHeight, h);
       }
     }
   }
@@ -145,26 +223,9 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
   resolution_ = r;
   const Eigen::Vector2d c0 = grid.cellCenter(row0, col0);
   origin_ = Eigen::Vector3d(c0.x(), c0.y(), boxMin.z());
-  minHeight_ = minHeight;
-  maxHeight_ = maxHeight;
 
-  // Height ranges of the rows and columns, shared by all layers: a row (column) whose cells are
-  // all at or below z has no cost in the negative part, all at or above z none in the positive.
-  rowMin_.assign(static_cast<std::size_t>(sizeX), kInfinity);
-  rowMax_.assign(static_cast<std::size_t>(sizeX), -kInfinity);
-  columnMin_.assign(static_cast<std::size_t>(sizeY), kInfinity);
-  columnMax_.assign(static_cast<std::size_t>(sizeY), -kInfinity);
-  for (int i = 0; i < sizeX; ++i) {
-    for (int j = 0; j < sizeY; ++j) {
-      double& h = heights_[static_cast<std::size_t>(i) * sizeY + j];
-      h = std::isfinite(h) ? h : minHeight;
-      rowMin_[static_cast<std::size_t>(i)] = std::min(rowMin_[static_cast<std::size_t>(i)], h);
-      rowMax_[static_cast<std::size_t>(i)] = std::max(rowMax_[static_cast<std::size_t>(i)], h);
-      columnMin_[static_cast<std::size_t>(j)] =
-          std::min(columnMin_[static_cast<std::size_t>(j)], h);
-      columnMax_[static_cast<std::size_t>(j)] =
-          std::max(columnMax_[static_cast<std::size_t>(j)], h);
-    }
+  for (double& h : heights_) {
+    h = std::isfinite(h) ? h : minHeight;
   }
 
   heightsTransposed_.resize(layerSize);
@@ -178,10 +239,13 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
   values_.resize(layerSize * sizeZ_);
   gradients_.resize(values_.size());
   const auto longest = static_cast<std::size_t>(std::max(sizeX, sizeY));
-  if (halfInverse_.size() < longest) {
-    halfInverse_.resize(longest);
+  // A run of m <= longest cells has up to m + 2 envelope parabolas (the anchors included), m + 1
+  // apart at most.
+  const std::size_t parabolas = longest + 2;
+  if (halfInverse_.size() < parabolas) {
+    halfInverse_.resize(parabolas);
     halfInverse_[0] = 0.0;
-    for (std::size_t d = 1; d < longest; ++d) {
+    for (std::size_t d = 1; d < parabolas; ++d) {
       halfInverse_[d] = 0.5 / static_cast<double>(d);
     }
   }
@@ -191,12 +255,11 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
   }
   for (SdfLayerScratch& s : scratch_) {
     s.cost.resize(layerSize);
-    s.toSolid.resize(layerSize);
-    s.toFree.resize(layerSize);
-    s.index.resize(longest);
-    s.bound.resize(longest + 1);
-    s.offset.resize(longest);
-    s.centreCost.resize(longest);
+    s.row.resize(static_cast<std::size_t>(sizeY));
+    s.index.resize(parabolas);
+    s.bound.resize(parabolas + 1);
+    s.offset.resize(parabolas);
+    s.centreCost.resize(parabolas);
   }
   if (threads > 1) {
     ForkJoinWorkers& workers = workers_.get(threads);
@@ -219,7 +282,6 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
 void SignedDistanceField::buildLayer(int k, SdfLayerScratch& s) {
   const int nx = sizeX_;
   const int ny = sizeY_;
-  const std::size_t layerSize = static_cast<std::size_t>(nx) * ny;
   const double r = resolution_;
   // Costs in cell units (divided by r^2): the transforms then need no scaling.
   const double inverseR2 = 1.0 / (r * r);
@@ -227,63 +289,35 @@ void SignedDistanceField::buildLayer(int k, SdfLayerScratch& s) {
   const double* halfInverse = halfInverse_.data();
   double* lines = s.cost.data();
 
-  // One part of the 2D transform (6.43) into `out` [i][j]: costs (6.42) computed directly in
-  // the transposed layout [j][i] from heightsTransposed_ and transformed along x on its
-  // (contiguous) lines, transposed into `out` and transformed along y on its rows. Lines without
-  // cost stay zero; rows whose voxels all take their value from the other part are not
-  // transformed along y (their entries are never read).
-  auto transformPart = [&](bool solid, double* out) {
-    const std::vector<double>& columnRange = solid ? columnMin_ : columnMax_;
-    const std::vector<double>& rowRange = solid ? rowMin_ : rowMax_;
-    for (int j = 0; j < ny; ++j) {
-      double* line = lines + static_cast<std::size_t>(j) * nx;
-      const double range = columnRange[static_cast<std::size_t>(j)];
-      if (solid ? !(range < z) : !(range > z)) {
-        std::fill(line, line + nx, 0.0);
-        continue;
-      }
-      const double* hc = heightsTransposed_.data() + static_cast<std::size_t>(j) * nx;
-      for (int i = 0; i < nx; ++i) {
-        const double dz = std::max(0.0, solid ? z - hc[i] : hc[i] - z);
-        line[i] = dz * dz * inverseR2;
-      }
-      distanceTransform1d(line, nx, line, halfInverse, s);
-    }
+  // Pass 1, along x on the contiguous lines of the transposed layout [j][i]: the costs (6.42) of
+  // both parts are ((z - h) / r)^2, each on its own cells (below z: to the solid, above: to free
+  // space), so one transform per line serves both. Results overwrite the costs in place.
+  for (int j = 0; j < ny; ++j) {
+    double* line = lines + static_cast<std::size_t>(j) * nx;
+    const double* hc = heightsTransposed_.data() + static_cast<std::size_t>(j) * nx;
     for (int i = 0; i < nx; ++i) {
-      double* row = out + static_cast<std::size_t>(i) * ny;
-      for (int j = 0; j < ny; ++j) {
-        row[j] = lines[static_cast<std::size_t>(j) * nx + i];
-      }
-      const double range = rowRange[static_cast<std::size_t>(i)];
-      if (solid ? range < z : range > z) {
-        distanceTransform1d(row, ny, row, halfInverse, s);
-      }
+      const double dz = z - hc[i];
+      line[i] = dz * dz * inverseR2;
     }
-  };
+    transformLine(hc, z, line, nx, halfInverse, s);
+  }
 
-  float* layer = values_.data() + layerSize * k;
-  // A voxel inside a column (z < h) is at distance 0 from the solid and takes minus its distance
-  // to free space; any other voxel is at distance 0 from free space and takes its distance to
-  // the solid. Above all columns only the positive part exists, below all only the negative.
-  const bool anySolidPart = z > minHeight_;
-  const bool anyFreePart = z < maxHeight_;
-  double* toSolid = s.toSolid.data();
-  double* toFree = s.toFree.data();
-  if (anySolidPart) {
-    transformPart(true, toSolid);
-  } else {
-    std::fill(toSolid, toSolid + layerSize, 0.0);
-  }
-  if (anyFreePart) {
-    transformPart(false, toFree);
-  } else {
-    std::fill(toFree, toFree + layerSize, 0.0);
-  }
-  const double* h = heights_.data();
-  for (std::size_t c = 0; c < layerSize; ++c) {
-    const bool inside = h[c] > z;
-    const float distance = static_cast<float>(r * std::sqrt(inside ? toFree[c] : toSolid[c]));
-    layer[c] = inside ? 0.0F - distance : distance;
+  // Pass 2, along y on rows [i][j], fused with the final value: a voxel inside a column (z < h)
+  // takes minus its distance to free space, any other voxel its distance to the solid. Run by run
+  // the cells of a row are exactly those whose pass-1 result belongs to the same part.
+  float* layer = values_.data() + static_cast<std::size_t>(nx) * ny * k;
+  double* row = s.row.data();
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      row[j] = lines[static_cast<std::size_t>(j) * nx + i];
+    }
+    const double* h = heights_.data() + static_cast<std::size_t>(i) * ny;
+    transformLine(h, z, row, ny, halfInverse, s);
+    float* values = layer + static_cast<std::size_t>(i) * ny;
+    // (-r) * d rounds to exactly minus r * d: inside voxels get minus their distance.
+    for (int j = 0; j < ny; ++j) {
+      values[j] = static_cast<float>((h[j] > z ? -r : r) * std::sqrt(row[j]));
+    }
   }
 }
 
@@ -312,9 +346,12 @@ void SignedDistanceField::layerGradients(int k) {
     const float* vxHi = layer + static_cast<std::size_t>(iHi) * ny;
     const float* vzLo = below + row;
     const float* vzHi = above + row;
-    Eigen::Vector3f* g = gradients_.data() + layerSize * k + row;
+    // The gradients of a row as consecutive floats (x, y, z per voxel) for vectorised stores.
+    float* g = gradients_[layerSize * k + row].data();
     const auto store = [&](int j, float dy) {
-      g[j] = Eigen::Vector3f((vxHi[j] - vxLo[j]) * factorX, dy, (vzHi[j] - vzLo[j]) * factorZ);
+      g[3 * j] = (vxHi[j] - vxLo[j]) * factorX;
+      g[3 * j + 1] = dy;
+      g[3 * j + 2] = (vzHi[j] - vzLo[j]) * factorZ;
     };
     if (ny < 2) {
       store(0, 0.0F);

@@ -86,6 +86,48 @@ TEST(SignedDistanceField, MatchesBruteForceOnSmallRandomMaps) {
   }
 }
 
+TEST(SignedDistanceField, PlateausAtLayerHeightsMatchBruteForce) {
+  // Flat plateaus whose heights are exactly voxel layers (binary fractions: z == h holds exactly)
+  // next to off-layer heights: surface voxels (z == h) split the 1D transforms into runs of the
+  // solid part (below z) and the free part (above z); long flat runs and short ones alternate.
+  std::mt19937 rng(23);
+  std::uniform_int_distribution<int> level(0, 4);
+  std::uniform_real_distribution<double> offLayer(0.01, 0.3);
+  GridGeometry grid;
+  grid.resolution = 0.0625;
+  grid.rows = 23;
+  grid.cols = 17;
+  Layer h(grid.rows, grid.cols);
+  for (int i = 0; i < grid.rows; ++i) {
+    for (int j = 0; j < grid.cols; ++j) {
+      h(i, j) = static_cast<float>(0.0625 * (2 * ((i / 5 + j / 4) % 3)));  // 0, 0.125, 0.25
+    }
+  }
+  for (int n = 0; n < 40; ++n) {
+    const int i = static_cast<int>(rng() % grid.rows);
+    const int j = static_cast<int>(rng() % grid.cols);
+    h(i, j) = static_cast<float>(n % 2 == 0 ? 0.0625 * level(rng) : offLayer(rng));
+  }
+  SignedDistanceField sdf;
+  sdf.build(grid, h, Eigen::Vector3d(-1, -1, 0.0), Eigen::Vector3d(5, 5, 0.45));
+  ASSERT_DOUBLE_EQ(sdf.voxelCenter(0, 0, 2).z(), 0.125);
+  int onSurface = 0;
+  for (int k = 0; k < sdf.sizeZ(); ++k) {
+    for (int i = 0; i < sdf.sizeX(); ++i) {
+      for (int j = 0; j < sdf.sizeY(); ++j) {
+        if (sdf.voxelCenter(i, j, k).z() == static_cast<double>(h(i, j))) {
+          ++onSurface;
+          EXPECT_EQ(sdf.voxelValue(i, j, k), 0.0F);
+        }
+      }
+    }
+  }
+  EXPECT_GT(onSurface, grid.rows * grid.cols / 2);
+  const BruteForceComparison c = compareWithBruteForce(sdf, grid, h);
+  EXPECT_LE(c.worst, 1e-6);
+  EXPECT_GT(c.negative, 0);
+}
+
 TEST(SignedDistanceField, SubBoxMatchesBruteForceOverTheCellsInTheBox) {
   std::mt19937 rng(7);
   GridGeometry grid;

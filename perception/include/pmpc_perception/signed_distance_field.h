@@ -11,12 +11,11 @@ namespace pmpc::perception {
 
 /// Work arrays of one worker of the SDF build (sized to the box on the first build).
 struct SdfLayerScratch {
-  std::vector<double> cost;        ///< layer costs [j][i], transformed along x
-  std::vector<double> toSolid;     ///< positive part [i][j] (squared, cell units)
-  std::vector<double> toFree;      ///< negative part [i][j] (squared, cell units)
-  std::vector<int> index;          ///< parabola centres of the 1D lower envelope
-  std::vector<double> bound;       ///< envelope breakpoints
-  std::vector<double> offset;      ///< f[q] + q^2 of each envelope parabola
+  std::vector<double> cost;    ///< layer costs [j][i] (squared, cell units), transformed along x
+  std::vector<double> row;     ///< one row [j] of `cost`, gathered for the y pass
+  std::vector<int> index;      ///< parabola centres of the 1D lower envelope
+  std::vector<double> bound;   ///< envelope breakpoints
+  std::vector<double> offset;  ///< f[q] + q^2 of each envelope parabola
   std::vector<double> centreCost;  ///< f[q] of each envelope parabola
 };
 
@@ -97,14 +96,10 @@ class SignedDistanceField {
   std::vector<float> values_;
   std::vector<Eigen::Vector3f> gradients_;
   // Per-build data shared by all layers.
-  std::vector<double> heights_;                ///< [i][j], NaN replaced by the lowest height
-  std::vector<double> heightsTransposed_;      ///< [j][i]
-  std::vector<double> rowMin_, rowMax_;        ///< height range of each row i
-  std::vector<double> columnMin_, columnMax_;  ///< height range of each column j
-  double minHeight_ = 0.0;
-  double maxHeight_ = 0.0;
-  std::vector<double> halfInverse_;       ///< 1 / (2 d) of the envelope breakpoints
-  std::vector<SdfLayerScratch> scratch_;  ///< one per thread
+  std::vector<double> heights_;            ///< [i][j], NaN replaced by the lowest height
+  std::vector<double> heightsTransposed_;  ///< [j][i]
+  std::vector<double> halfInverse_;        ///< 1 / (2 d) of the envelope breakpoints
+  std::vector<SdfLayerScratch> scratch_;   ///< one per thread
   int buildThreads_ = 2;
   SdfBuildWorkers workers_;
 };
