@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace pmpc::perception {
 
@@ -169,6 +170,28 @@ ForkJoinWorkers& SdfBuildWorkers::get(int threads) {
   return *workers_;
 }
 
+void SdfBuildWorkers::startBuild(int layers) {
+  if (layers > doneCapacity_) {
+    done_ = std::make_unique<std::atomic<std::uint64_t>[]>(static_cast<std::size_t>(layers));
+    for (int k = 0; k < layers; ++k) {
+      done_[static_cast<std::size_t>(k)].store(0, std::memory_order_relaxed);
+    }
+    doneCapacity_ = layers;
+  }
+  ++build_;  // marks of earlier builds no longer count
+}
+
+void SdfBuildWorkers::markDone(int k) {
+  done_[static_cast<std::size_t>(k)].store(build_, std::memory_order_release);
+}
+
+void SdfBuildWorkers::waitUntilDone(int k) const {
+  // Short waits only: layer k was handed out before any gradient item, so a running thread has it.
+  while (done_[static_cast<std::size_t>(k)].load(std::memory_order_acquire) != build_) {
+    std::this_thread::yield();
+  }
+}
+
 void SignedDistanceField::setBuildThreads(int threads) {
   if (threads < 1 || threads > kMaxBuildThreads) {
     throw std::invalid_argument("SDF: build threads must be in [1, " +
@@ -237,7 +260,9 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
   }
 
   values_.resize(layerSize * sizeZ_);
-  gradients_.resize(values_.size());
+  gradientX_.resize(values_.size());
+  gradientY_.resize(values_.size());
+  gradientZ_.resize(values_.size());
   const auto longest = static_cast<std::size_t>(std::max(sizeX, sizeY));
   // A run of m <= longest cells has up to m + 2 envelope parabolas (the anchors included), m + 1
   // apart at most.
@@ -262,13 +287,24 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
     s.centreCost.resize(parabolas);
   }
   if (threads > 1) {
+    // One fork-join run: items [0, nz) are the layer values, items [nz, 2 nz) the gradients of
+    // layer item - nz. Items are handed out in increasing order, so every value item is taken
+    // (and being computed) before the first gradient item waits for its neighbour layers.
     ForkJoinWorkers& workers = workers_.get(threads);
-    auto values = [this](int k, int worker) {
-      buildLayer(k, scratch_[static_cast<std::size_t>(worker)]);
+    workers_.startBuild(sizeZ_);
+    auto layer = [this](int item, int worker) {
+      if (item < sizeZ_) {
+        buildLayer(item, scratch_[static_cast<std::size_t>(worker)]);
+        workers_.markDone(item);
+        return;
+      }
+      const int k = item - sizeZ_;
+      for (int n = std::max(0, k - 1); n <= std::min(sizeZ_ - 1, k + 1); ++n) {
+        workers_.waitUntilDone(n);
+      }
+      layerGradients(k);
     };
-    workers.run(sizeZ_, values);
-    auto gradients = [this](int k, int /*worker*/) { layerGradients(k); };
-    workers.run(sizeZ_, gradients);
+    workers.run(2 * sizeZ_, layer);
   } else {
     for (int k = 0; k < sizeZ_; ++k) {
       buildLayer(k, scratch_[0]);
@@ -336,6 +372,11 @@ void SignedDistanceField::layerGradients(int k) {
   const float* below = values_.data() + layerSize * kLo;
   const float* above = values_.data() + layerSize * kHi;
   const float factorZ = kHi == kLo ? 0.0F : inverse / static_cast<float>(kHi - kLo);
+  float* gz = gradientZ_.data() + layerSize * k;
+  for (std::size_t c = 0; c < layerSize; ++c) {
+    gz[c] = (above[c] - below[c]) * factorZ;
+  }
+  const float centralY = inverse / 2.0F;
   for (int i = 0; i < nx; ++i) {
     const int iLo = i > 0 ? i - 1 : i;
     const int iHi = i + 1 < nx ? i + 1 : i;
@@ -344,26 +385,21 @@ void SignedDistanceField::layerGradients(int k) {
     const float* v = layer + row;
     const float* vxLo = layer + static_cast<std::size_t>(iLo) * ny;
     const float* vxHi = layer + static_cast<std::size_t>(iHi) * ny;
-    const float* vzLo = below + row;
-    const float* vzHi = above + row;
-    // The gradients of a row as consecutive floats (x, y, z per voxel) for vectorised stores.
-    float* g = gradients_[layerSize * k + row].data();
-    const auto store = [&](int j, float dy) {
-      g[3 * j] = (vxHi[j] - vxLo[j]) * factorX;
-      g[3 * j + 1] = dy;
-      g[3 * j + 2] = (vzHi[j] - vzLo[j]) * factorZ;
-    };
+    float* gx = gradientX_.data() + layerSize * k + row;
+    float* gy = gradientY_.data() + layerSize * k + row;
+    for (int j = 0; j < ny; ++j) {
+      gx[j] = (vxHi[j] - vxLo[j]) * factorX;
+    }
     if (ny < 2) {
-      store(0, 0.0F);
+      gy[0] = 0.0F;
       continue;
     }
     // One-sided at j = 0 and j = ny - 1, central in between (no per-voxel border tests).
-    const float centralY = inverse / 2.0F;
-    store(0, (v[1] - v[0]) * inverse);
+    gy[0] = (v[1] - v[0]) * inverse;
     for (int j = 1; j + 1 < ny; ++j) {
-      store(j, (v[j + 1] - v[j - 1]) * centralY);
+      gy[j] = (v[j + 1] - v[j - 1]) * centralY;
     }
-    store(ny - 1, (v[ny - 1] - v[ny - 2]) * inverse);
+    gy[ny - 1] = (v[ny - 1] - v[ny - 2]) * inverse;
   }
 }
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <atomic>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -21,7 +23,8 @@ struct SdfLayerScratch {
 
 class ForkJoinWorkers;
 
-/// Owns the build workers of one SDF; a copy of the field starts without workers.
+/// Owns the build workers of one SDF and the per-layer completion marks of a parallel build; a
+/// copy of the field starts without either.
 class SdfBuildWorkers {
  public:
   SdfBuildWorkers();
@@ -30,9 +33,18 @@ class SdfBuildWorkers {
   SdfBuildWorkers& operator=(const SdfBuildWorkers&);
   /// Workers for `threads` threads (started on the first call, restarted if the count changes).
   ForkJoinWorkers& get(int threads);
+  /// Starts a build of `layers` z-layers (marks kept, only grown): no layer is done yet.
+  void startBuild(int layers);
+  /// Marks the values of layer k as written (release: their writes are visible to a waiter).
+  void markDone(int k);
+  /// Returns once layer k is marked done in the current build.
+  void waitUntilDone(int k) const;
 
  private:
   std::unique_ptr<ForkJoinWorkers> workers_;
+  std::unique_ptr<std::atomic<std::uint64_t>[]> done_;  ///< build number that finished layer k
+  int doneCapacity_ = 0;
+  std::uint64_t build_ = 0;
 };
 
 /// Dense signed distance field of a 2.5D elevation map (Appendix A, eqs. 6.40-6.44).
@@ -77,7 +89,10 @@ class SignedDistanceField {
     return origin_ + resolution_ * Eigen::Vector3d(i, j, k);
   }
   float voxelValue(int i, int j, int k) const { return values_[index(i, j, k)]; }
-  Eigen::Vector3f voxelGradient(int i, int j, int k) const { return gradients_[index(i, j, k)]; }
+  Eigen::Vector3f voxelGradient(int i, int j, int k) const {
+    const std::size_t c = index(i, j, k);
+    return Eigen::Vector3f(gradientX_[c], gradientY_[c], gradientZ_[c]);
+  }
 
  private:
   std::size_t index(int i, int j, int k) const {
@@ -94,7 +109,8 @@ class SignedDistanceField {
   double resolution_ = 0.0;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  ///< centre of voxel (0, 0, 0)
   std::vector<float> values_;
-  std::vector<Eigen::Vector3f> gradients_;
+  // Per-voxel gradient components (separate arrays: the difference loops vectorise).
+  std::vector<float> gradientX_, gradientY_, gradientZ_;
   // Per-build data shared by all layers.
   std::vector<double> heights_;            ///< [i][j], NaN replaced by the lowest height
   std::vector<double> heightsTransposed_;  ///< [j][i]
