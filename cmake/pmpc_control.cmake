@@ -33,6 +33,10 @@ if(TARGET ocs2_core AND TARGET pmpc_wbc AND TARGET pmpc_locomotion)
     pmpc_add_gtest(test_locomotion_controller_walk
       SOURCES test/control/test_locomotion_controller_walk.cpp
       LIBS pmpc_control pmpc_sim pmpc_model)
+    # The closed-loop trot on the kinematic state estimator, checked against ground truth.
+    pmpc_add_gtest(test_locomotion_controller_estimator_walk
+      SOURCES test/control/test_locomotion_controller_estimator_walk.cpp
+      LIBS pmpc_control pmpc_sim pmpc_model)
     # Own binary: malloc counting around LocomotionController::tick() in the closed loop.
     pmpc_add_gtest(test_locomotion_controller_allocation
       SOURCES test/control/test_locomotion_controller_allocation.cpp

@@ -30,6 +30,10 @@ estimator:
   foot_position_noise: 0.005      # [m]
   foot_velocity_noise: 0.05       # [m/s]
   swing_measurement_scale: 1000.0 # [-]
+  contact_settle_time: 0.01       # [s] a contact is a stance foot only after this long (the foot
+                                  # still slides at touchdown: ~0.3 m/s velocity jumps without it)
+  velocity_gate: 16.27            # [-] chi-square (3 dof, 99.9 %) gate on a stance foot's velocity
+                                  # innovation (slipping foot); 0: off
 
 # Generalized-momentum observer: the base wrench it sees beyond the foot forces goes into the
 # WBC reference as the disturbance estimate of (6.6).

@@ -1,6 +1,7 @@
 #include "perceptive_mpc/control/contact_events.h"
 
 #include <cmath>
+#include <limits>
 
 namespace pmpc::control {
 
@@ -33,6 +34,23 @@ ContactEventOutcome evaluateContactEvents(const std::array<bool, 4>& planned,
     out.zeroForceFeet[i] = event == ContactEvent::kRegainContact;
   }
   return out;
+}
+
+std::array<bool, 4> updateEarlyContactReports(const ContactEventOutcome& events,
+                                              const std::array<bool, 4>& measured,
+                                              const std::array<double, 4>& timeToTouchdown,
+                                              double time, std::array<double, 4>& reportUntil) {
+  constexpr double kTimeTolerance = 1e-9;  // accumulated-clock rounding
+  std::array<bool, 4> report{};
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (events.events[i] == ContactEvent::kEarlyContact) {
+      reportUntil[i] = time + timeToTouchdown[i];
+    } else if (!measured[i] || time >= reportUntil[i] - kTimeTolerance) {
+      reportUntil[i] = -std::numeric_limits<double>::infinity();  // lifted again, or touched down
+    }
+    report[i] = time < reportUntil[i] - kTimeTolerance;
+  }
+  return report;
 }
 
 }  // namespace pmpc::control

@@ -56,6 +56,10 @@ void KinematicStateEstimator::reset(const Eigen::Vector3d& basePosition,
   }
   covariance_.setIdentity();
   covariance_ *= 1e-4;
+  // Standing at reset: the contacts count as settled.
+  contactDuration_.fill(settings_.contactSettleTime);
+  stanceFeet_.fill(false);
+  rejectedVelocities_ = 0;
 }
 
 void KinematicStateEstimator::update(const Eigen::Matrix3d& baseRotation,
@@ -66,6 +70,12 @@ void KinematicStateEstimator::update(const Eigen::Matrix3d& baseRotation,
                                      const std::array<bool, 4>& contacts, double dt) {
   if (jointPositions.size() != 12 || jointVelocities.size() != 12 || !(dt > 0.0)) {
     throw std::invalid_argument("KinematicStateEstimator::update: 12 joints and dt > 0 required");
+  }
+  // Contacts older than the settle time are stance feet (see the settings).
+  std::array<bool, 4> settled{};
+  for (std::size_t i = 0; i < 4; ++i) {
+    contactDuration_[i] = contacts[i] ? contactDuration_[i] + dt : 0.0;
+    settled[i] = contacts[i] && contactDuration_[i] >= settings_.contactSettleTime - 1e-9;
   }
   // Prediction.
   const Eigen::Vector3d acceleration = baseRotation * specificForce + model_.gravity;
@@ -78,7 +88,7 @@ void KinematicStateEstimator::update(const Eigen::Matrix3d& baseRotation,
   processNoise.segment<3>(3).setConstant(settings_.accelerometerNoise);
   for (int i = 0; i < 4; ++i) {
     processNoise.segment<3>(6 + 3 * i).setConstant(
-        contacts[static_cast<size_t>(i)] ? settings_.stanceFootNoise : settings_.swingFootNoise);
+        settled[static_cast<size_t>(i)] ? settings_.stanceFootNoise : settings_.swingFootNoise);
   }
   covariance_ = transition * covariance_ * transition.transpose();
   covariance_.diagonal() += dt * processNoise.cwiseAbs2();
@@ -98,7 +108,19 @@ void KinematicStateEstimator::update(const Eigen::Matrix3d& baseRotation,
     h.block<3, 3>(row + 3, 3) = Eigen::Matrix3d::Identity();
     innovation.segment<3>(row + 3) =
         -(baseRotation * footVelocityInBase_[l]) - state_.segment<3>(3);
-    const double scale = contacts[l] ? 1.0 : settings_.swingMeasurementScale;
+    bool stance = settled[l];
+    if (stance && settings_.velocityGate > 0.0) {
+      // Marginal innovation covariance of this foot's three velocity rows (they observe v only).
+      Eigen::Matrix3d s3 = covariance_.block<3, 3>(3, 3);
+      s3.diagonal().array() += settings_.footVelocityNoise * settings_.footVelocityNoise;
+      const Eigen::Vector3d nu = innovation.segment<3>(row + 3);
+      if (nu.dot(s3.ldlt().solve(nu)) > settings_.velocityGate) {
+        stance = false;
+        ++rejectedVelocities_;
+      }
+    }
+    stanceFeet_[l] = stance;
+    const double scale = stance ? 1.0 : settings_.swingMeasurementScale;
     // Position rows hold for swing feet too (the foot state is free to follow them).
     noise.segment<3>(row).setConstant(settings_.footPositionNoise);
     noise.segment<3>(row + 3).setConstant(settings_.footVelocityNoise * scale);

@@ -123,6 +123,8 @@ LocomotionControllerSettings loadLocomotionControllerSettings(const std::string&
   s.estimator.footPositionNoise = est.getDouble("foot_position_noise", {1e-6, 1e3});
   s.estimator.footVelocityNoise = est.getDouble("foot_velocity_noise", {1e-6, 1e3});
   s.estimator.swingMeasurementScale = est.getDouble("swing_measurement_scale", {1.0, 1e9});
+  s.estimator.contactSettleTime = est.getDouble("contact_settle_time", {0.0, 0.2});
+  s.estimator.velocityGate = est.getDouble("velocity_gate", {0.0, 1e6});
   est.finish();
   s.disturbanceEstimate = root.getBool("disturbance_estimate");
   s.observerGain = root.getDouble("observer_gain", {1e-3, 1e4});
@@ -178,6 +180,8 @@ struct LocomotionController::Impl {
   double sharedTime = 0.0;
   bool sharedValid = false;
   std::array<bool, 4> sharedEarlyContacts{{false, false, false, false}};  ///< 6.6.1
+  /// Per leg: early contact reported until this time (updateEarlyContactReports) [s].
+  std::array<double, 4> earlyContactUntil{{-kInfinity, -kInfinity, -kInfinity, -kInfinity}};
 
   // --- control side (control thread) ---
   LoopshapedPolicyAdapter adapter;
@@ -352,6 +356,7 @@ void LocomotionController::reset(const RobotMeasurement& m) {
   d.disturbance.setZero();
   d.wbc.reset();
   d.holding = true;
+  d.earlyContactUntil.fill(-kInfinity);
   d.holdPose = d.q.head<6>();
   d.holdJoints = d.q.tail<12>();
   d.torques.setZero();
@@ -595,11 +600,10 @@ void LocomotionController::Impl::tickImpl(const RobotMeasurement& m,
       applyRegainMotion(model, data, robot->footFrames[static_cast<size_t>(leg)], leg, q, v,
                         s.contactEvents.regainVelocity, reference, jacobian);
     }
-    // The MPC plans from the state before this tick: [x(t); s(t)].
-    std::array<bool, 4> early{};
-    for (std::size_t leg = 0; leg < 4; ++leg) {
-      early[leg] = events.events[leg] == ContactEvent::kEarlyContact;
-    }
+    // The MPC plans from the state before this tick: [x(t); s(t)], with the early contacts
+    // reported until their planned touchdowns (updateEarlyContactReports).
+    const std::array<bool, 4> early =
+        updateEarlyContactReports(events, m.footContacts, touchdown, m.time, earlyContactUntil);
     publishMpcState(m.time, adapter.augmentedState(), early);
   } else {
     mode = TickMode::kStanceHold;

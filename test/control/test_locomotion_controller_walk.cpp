@@ -285,12 +285,10 @@ TEST(LocomotionControllerWalk, TrotsInPlaceThenWalksForward) {
   EXPECT_LT(r.swingFootInContactTicks, 0.2 * r.swingTicks);
 }
 
-// Soft ground (thesis Table 2.1: kp 1e4 N/m, ~13 mm static sink) and the kinematics + IMU
-// estimator instead of the simulator's base state: shorter runs, same criteria.
-// DISABLED: both still fall during the first walking cycles (soft: the MPC plan diverges at
-// ~2.7 s after late lift-offs from the sunk feet; estimator: the base velocity estimate jumps at
-// touchdown impacts by ~0.4 m/s and the plan follows it). Open work of issue 9; run with
-// --gtest_also_run_disabled_tests.
+// Soft ground (thesis Table 2.1: kp 1e4 N/m, ~13 mm static sink): shorter run, same criteria.
+// (It fell at ~2.8 s until the gait schedule kept a trot half cycle too long when an MPC update
+// fell on a mode switch, 2dd56f8. The walk on the kinematic state estimator is
+// test_locomotion_controller_estimator_walk.)
 void expectWalks(const WalkResult& r, double speed, double walkDuration) {
   EXPECT_FALSE(r.fell) << "fell at " << r.fellAt << " s";
   const double commanded = speed * (walkDuration - 0.25);
@@ -319,17 +317,10 @@ TEST(LocomotionControllerWalk, DISABLED_StartsWalkingOnATerrainModel) {
   expectWalks(r, 0.5, 3.0);
 }
 
-TEST(LocomotionControllerWalk, DISABLED_TrotsOnSoftGround) {
+TEST(LocomotionControllerWalk, TrotsOnSoftGround) {
   const WalkResult r =
       walk({{0.5, "stance", 0.0}, {1.0, "trot", 0.0}, {2.5, "trot", 0.5}}, logPath("soft"), "soft");
   printResult("soft", r);
-  expectWalks(r, 0.5, 2.5);
-}
-
-TEST(LocomotionControllerWalk, DISABLED_TrotsWithTheKinematicEstimator) {
-  const WalkResult r = walk({{0.5, "stance", 0.0}, {1.0, "trot", 0.0}, {2.5, "trot", 0.5}},
-                            logPath("estimator"), "hard", StateSource::kKinematicEstimator);
-  printResult("estimator", r);
   expectWalks(r, 0.5, 2.5);
 }
 

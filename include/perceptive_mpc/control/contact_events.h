@@ -45,4 +45,16 @@ ContactEventOutcome evaluateContactEvents(const std::array<bool, 4>& planned,
                                           const std::array<double, 4>& timeToTouchdown,
                                           const ContactEventSettings& settings);
 
+/// The early contacts to report to the MPC at this tick (6.6.1). A leg classified kEarlyContact
+/// is reported from now until its planned touchdown (time + timeToTouchdown), for as long as it
+/// is measured in contact: the next plan has the leg in contact, so against that plan it is no
+/// longer "early", but the MPC rebuilds its schedule from the gait at every update and would
+/// put the leg back into swing as soon as the report stopped (the plan then flipped between the
+/// two legs of a diagonal pair at every update). `reportUntil` [s] is the per-leg state across
+/// ticks (-infinity: nothing reported; reset it so).
+std::array<bool, 4> updateEarlyContactReports(const ContactEventOutcome& events,
+                                              const std::array<bool, 4>& measured,
+                                              const std::array<double, 4>& timeToTouchdown,
+                                              double time, std::array<double, 4>& reportUntil);
+
 }  // namespace pmpc::control
