@@ -22,6 +22,7 @@ set(PMPC_PERCEPTION_SOURCES
   perception/src/point_cloud_input.cpp
   perception/src/torso_layer.cpp
   perception/src/terrain_model.cpp
+  perception/src/footprint_initialization.cpp
   perception/src/perception_params.cpp)
 
 pmpc_add_library(pmpc_perception
@@ -62,6 +63,10 @@ endif()
 
 pmpc_add_gtest(test_perception_terrain_model
   SOURCES test/perception/test_terrain_model.cpp
+  LIBS pmpc_perception)
+
+pmpc_add_gtest(test_perception_footprint
+  SOURCES test/perception/test_footprint_initialization.cpp
   LIBS pmpc_perception)
 
 list(APPEND PMPC_CLI_SOURCES

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <sstream>
 
@@ -73,6 +74,21 @@ ScenarioSpec standSpec(double duration) {
   options.name = "stand";
   options.duration = duration;
   return makeScenario(options);
+}
+
+/// Stands on the stepping stones of `seed` for `duration` with perception in the loop; returns
+/// the scene and (in *record) what the controller was handed.
+ScenarioSpec standOnTheStones(std::uint64_t seed, double duration,
+                              const std::shared_ptr<Record>& record) {
+  ScenarioOptions options;
+  options.name = "stepping_stones";
+  options.seed = seed;
+  options.duration = duration;
+  const ScenarioSpec spec = makeScenario(options);
+  LoopSettings settings;
+  settings.progress = false;
+  runScenario(spec, recordingFactory(record), settings);
+  return spec;
 }
 
 /// The figures without those that depend on wall time.
@@ -149,14 +165,7 @@ TEST(ScenarioLoop, PerceptionSnapshotsEvery50msMatchTheGround) {
 
 TEST(ScenarioLoop, PerceivedStonesAheadMatchTheScene) {
   auto record = std::make_shared<Record>();
-  ScenarioOptions options;
-  options.name = "stepping_stones";
-  options.seed = 5;
-  options.duration = 1.0;
-  const ScenarioSpec spec = makeScenario(options);
-  LoopSettings settings;
-  settings.progress = false;
-  runScenario(spec, recordingFactory(record), settings);
+  const ScenarioSpec spec = standOnTheStones(5, 1.0, record);
   ASSERT_TRUE(record->lastTerrain);
   // Every stone whose top the front camera sees from the start platform (0.8..1.8 m ahead):
   // the snapshot's elevation at its centre is the stone's true top (ground truth: the scene).
@@ -173,6 +182,26 @@ TEST(ScenarioLoop, PerceivedStonesAheadMatchTheScene) {
   }
   EXPECT_GE(checked, 4);
   EXPECT_FALSE(record->lastTerrain->regions.empty());
+}
+
+TEST(ScenarioLoop, StartPlatformUnderTheRobotIsPerceivedAtItsHeight) {
+  // The cameras never see the cells under the standing robot; without the start-up fill under the
+  // feet (PerceptionLoop::initializeUnderFeet) inpainting puts the floor 1 m below there. Ground
+  // truth: the start platform's top, z = 0, over |x|, |y| <= 0.5 m.
+  auto record = std::make_shared<Record>();
+  const ScenarioSpec spec = standOnTheStones(1, 0.3, record);
+  ASSERT_TRUE(record->lastTerrain);
+  ASSERT_NEAR(spec.scene.heightAt(0.0, 0.0), 0.0, 1e-12);
+  // The feet stand at +-0.37 x +-0.16 m: their rectangle and a few cells around it.
+  int checked = 0;
+  for (double x = -0.4; x <= 0.4 + 1e-9; x += 0.04) {
+    for (double y = -0.2; y <= 0.2 + 1e-9; y += 0.04) {
+      EXPECT_NEAR(pmpc::locomotion::terrainHeight(record->lastTerrain.get(), NAN, x, y), 0.0, 0.02)
+          << "at " << x << ", " << y;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 21 * 11);
 }
 
 TEST(ScenarioLoop, LimpRobotFallsAndFails) {

@@ -34,6 +34,25 @@ bool GroundTruthTerrain::onSteppableFace(const Eigen::Vector3d& point,
   return false;
 }
 
+double GroundTruthTerrain::faceMargin(const Eigen::Vector3d& point, double heightTolerance) const {
+  double best = -std::numeric_limits<double>::infinity();
+  for (const sim::SteppableFace& face : boxFaces_) {
+    if (std::abs(point.z() - face.height()) > heightTolerance) {
+      continue;
+    }
+    // Counter-clockwise corners: the inward normal of edge a -> b is the left normal.
+    double margin = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < face.corners.size(); ++k) {
+      const Eigen::Vector2d a = face.corners[k].head<2>();
+      const Eigen::Vector2d b = face.corners[(k + 1) % face.corners.size()].head<2>();
+      const Eigen::Vector2d edge = (b - a).normalized();
+      margin = std::min(margin, Eigen::Vector2d(-edge.y(), edge.x()).dot(point.head<2>() - a));
+    }
+    best = std::max(best, margin);
+  }
+  return best;
+}
+
 double signedDistanceToBox(const Eigen::Vector3d& point, const Eigen::Vector3d& center,
                            const Eigen::Vector3d& size) {
   const Eigen::Vector3d q = (point - center).cwiseAbs() - 0.5 * size;

@@ -23,6 +23,13 @@ class GroundTruthTerrain {
   /// `heightTolerance` [m] of its z.
   bool onSteppableFace(const Eigen::Vector3d& point, double heightTolerance) const;
 
+  /// How far (x, y) of `point` lies inside the best box-top face within `heightTolerance` [m] of
+  /// its z: the distance to that face's nearest edge, negative outside (minus the largest edge
+  /// violation: exact off an edge, a lower bound off a corner); -infinity if no face is near in
+  /// height. The ground plane is not a face here. Diagnostics: how close to a stone edge a
+  /// planned foothold or a contact lies.
+  double faceMargin(const Eigen::Vector3d& point, double heightTolerance) const;
+
   /// Signed distance [m] from `point` to the solid terrain: > 0 outside, < 0 inside (minus the
   /// distance to the nearest surface of the solid it is in). +infinity for an empty scene.
   double signedDistance(const Eigen::Vector3d& point) const;

@@ -1,5 +1,6 @@
 #include "scenario/locomotion_scenario_controller.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <utility>
 
@@ -129,6 +130,36 @@ std::optional<Eigen::Vector3d> LocomotionScenarioController::plannedBasePosition
   u.setZero(plan.policy->inputs.front().size());
   plan.policy->nominal(t, x, u);
   return Eigen::Vector3d(x.segment<3>(locomotion::SwitchedModelState::kPosition));
+}
+
+std::array<PlannedFootTarget, 4> LocomotionScenarioController::plannedFootTargets(double t) const {
+  std::array<PlannedFootTarget, 4> targets{};
+  const control::PlanSnapshot plan = controller_.latestPlan();
+  if (!plan.valid() || !plan.feet) {
+    return targets;
+  }
+  for (int leg = 0; leg < 4; ++leg) {
+    const auto& phases = plan.feet->legs[static_cast<std::size_t>(leg)];
+    if (phases.empty()) {
+      continue;
+    }
+    const locomotion::FootPhase& phase = plan.feet->phaseAt(leg, t);
+    PlannedFootTarget& target = targets[static_cast<std::size_t>(leg)];
+    target.valid = true;
+    target.contact = phase.contact;
+    target.reference = plan.feet->position(leg, t);
+    target.foothold = phase.touchdown;  // a swing phase carries the touch-down it swings to
+    target.touchdownTime = phase.contact ? phase.start : phase.end;
+    target.regionIndex = phase.regionIndex;
+    if (!phase.contact) {
+      target.apexHeight = phase.swing.position(phase.start).z();
+      for (int i = 1; i <= 20; ++i) {
+        const double s = phase.start + (phase.end - phase.start) * i / 20.0;
+        target.apexHeight = std::max(target.apexHeight, phase.swing.position(s).z());
+      }
+    }
+  }
+  return targets;
 }
 
 std::unique_ptr<ScenarioController> makeLocomotionScenarioController(

@@ -29,6 +29,7 @@ class LocomotionScenarioController final : public ScenarioController {
   ControllerReport report() const override;
   std::vector<PlannedStance> plannedStances(double t) const override;
   std::optional<Eigen::Vector3d> plannedBasePosition(double t) const override;
+  std::array<PlannedFootTarget, 4> plannedFootTargets(double t) const override;
 
   const control::LocomotionController& controller() const { return controller_; }
 

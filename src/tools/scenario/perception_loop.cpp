@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "perceptive_mpc/locomotion/terrain_from_height_field.h"
+#include "pmpc_perception/footprint_initialization.h"
 
 namespace pmpc::scenario {
 
@@ -27,6 +28,21 @@ void PerceptionLoop::fuse(const std::vector<sim::PointCloud>& clouds,
         perception::fusePoints(map_, cloud.points, cloud.sensorInWorld, params_.fusion);
     fusedPoints_ += stats.fused + stats.replaced;
   }
+}
+
+int PerceptionLoop::initializeUnderFeet(const std::array<sim::FootContact, 4>& feet) {
+  if (footprintInitialized_ ||
+      !std::all_of(feet.begin(), feet.end(),
+                   [](const sim::FootContact& f) { return f.inContact; })) {
+    return 0;
+  }
+  std::vector<Eigen::Vector3d> soles;
+  for (const sim::FootContact& foot : feet) {
+    soles.push_back(foot.position - Eigen::Vector3d(0.0, 0.0, settings_.footSoleOffset));
+  }
+  footprintInitialized_ = true;
+  return perception::fillUnobservedFootprint(map_, soles, settings_.footprintMargin,
+                                             settings_.footprintVariance);
 }
 
 perception::TerrainModelPtr PerceptionLoop::update(double time, const Eigen::Vector3d& basePosition,

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "pmpc_perception/perception_params.h"
 #include "pmpc_perception/terrain_model.h"
 #include "pmpc_sim/depth_sensor.h"
+#include "pmpc_sim/observation.h"
 #include "pmpc_sim/terrain_scene.h"
 
 namespace pmpc::scenario {
@@ -26,12 +28,27 @@ class PerceptionLoop {
     double sdfHalfWidth = 1.2;
     double sdfBelow = 1.0;
     double sdfAbove = 0.4;
+    /// Start-up under the robot (fillUnobservedFootprint): margin around the polygon of the four
+    /// standing feet [m]. 0.1 m keeps the fill on the 1 x 1 m start platform of the stepping
+    /// stones (ANYmal C stands on feet at about +-0.37 m x +-0.16 m around the base).
+    double footprintMargin = 0.10;
+    /// Height variance of the filled cells [m^2] (1 cm sigma, as a near-range measurement).
+    double footprintVariance = 1e-4;
+    /// FOOT frame origin above the sole at contact [m]: URDF foot sphere r 0.03 m centred
+    /// 0.0225 m above the frame (config/locomotion.yaml references.foot_contact_offset).
+    double footSoleOffset = 0.0075;
   };
 
   PerceptionLoop(const perception::PerceptionParams& params, const Settings& settings);
 
   /// Fuses the clouds of one control period; the map first moves to the base (x, y).
   void fuse(const std::vector<sim::PointCloud>& clouds, const Eigen::Vector3d& basePosition);
+
+  /// Once, the first time all four feet are in contact: the empty cells under the robot take the
+  /// plane through the soles of the feet (fillUnobservedFootprint, elevation mapping's map
+  /// initialization under the robot). Call after fuse(), so that cells the cameras did see keep
+  /// their measurements. Returns the number of cells filled (0 on every later call).
+  int initializeUnderFeet(const std::array<sim::FootContact, 4>& feet);
 
   /// If `time` reached the next update time and the map holds data: runs the pipeline and returns
   /// the snapshot (its wall time in *wallMs); otherwise nullptr. Update times are multiples of
@@ -51,6 +68,7 @@ class PerceptionLoop {
   int nextUpdate_ = 1;  ///< index k of the next update time k * updatePeriod
   int updates_ = 0;
   long fusedPoints_ = 0;
+  bool footprintInitialized_ = false;
   perception::PipelineTimingSeries timings_;
 };
 

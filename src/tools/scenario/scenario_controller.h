@@ -8,6 +8,7 @@
 // Implementations: StandScenarioController (joint PD, stand_scenario_controller.h) and the
 // MPC + WBC controller of pmpc_control (locomotion_scenario_controller.h, LOOP-CTRL).
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -50,6 +51,19 @@ struct PlannedStance {
   /// corner).
   Eigen::Matrix<double, Eigen::Dynamic, 3> halfSpaceA;
   Eigen::VectorXd halfSpaceB;
+};
+
+/// What the plan wants of one leg at a time t, for the `--log` diagnostics (which foot went
+/// where it was not planned to): the foot reference of the plan at t, and the foothold of the
+/// stance the leg is in at t or, in swing, of the touch-down it swings to.
+struct PlannedFootTarget {
+  bool valid = false;    ///< false: no plan, or no phases for this leg
+  bool contact = false;  ///< planned in contact at t
+  Eigen::Vector3d reference = Eigen::Vector3d::Zero();  ///< planned FOOT frame position at t [m]
+  Eigen::Vector3d foothold = Eigen::Vector3d::Zero();   ///< current / next foothold [m]
+  double touchdownTime = 0.0;                           ///< start of that stance [s]
+  double apexHeight = 0.0;  ///< swing: highest point of the swing reference [m]; stance: 0
+  int regionIndex = -1;     ///< terrain region of that foothold, -1 without regions
 };
 
 /// Order statistics of a timing series a controller summarized itself [ms].
@@ -114,6 +128,12 @@ class ScenarioController {
   virtual std::optional<Eigen::Vector3d> plannedBasePosition(double t) const {
     static_cast<void>(t);
     return std::nullopt;
+  }
+  /// Per leg (LF, RF, LH, RH) what the current plan wants at time `t` (diagnostics log only);
+  /// all invalid for controllers without a foot plan.
+  virtual std::array<PlannedFootTarget, 4> plannedFootTargets(double t) const {
+    static_cast<void>(t);
+    return {};
   }
 };
 

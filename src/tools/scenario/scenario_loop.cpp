@@ -1,6 +1,7 @@
 #include "scenario/scenario_loop.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -74,7 +75,18 @@ void writeLogHeader(std::ostream& log) {
     log << ",stance_" << leg;
   }
   log << ",knee_penetration_m,push_y_n,steps,missteps,terrain_updates,mpc_ok,plan_x_m,plan_y_m,"
-         "plan_z_m\n";
+         "plan_z_m,failed_mpc_updates,fallbacks";
+  // Per leg: measured FOOT frame, the plan's foot reference now, the foothold of the current or
+  // next stance (its touch-down time, region, and how far inside a stone's top face it lies,
+  // ground truth), the swing apex.
+  for (const char* leg : kLegs) {
+    for (const char* column :
+         {"foot_x", "foot_y", "foot_z", "ref_x", "ref_y", "ref_z", "hold_x", "hold_y", "hold_z",
+          "hold_t", "hold_region", "hold_face_margin", "apex_z"}) {
+      log << ',' << column << '_' << leg;
+    }
+  }
+  log << '\n';
 }
 
 }  // namespace
@@ -233,6 +245,7 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
     if (perceive) {
       const cli::Stopwatch timer;
       perceptionLoop.fuse(obs->depthClouds, obs->basePosition);
+      perceptionLoop.initializeUnderFeet(obs->feet);
       perception::TerrainModelPtr terrain = perceptionLoop.update(obs->time, obs->basePosition);
       if (terrain) {
         controller->setTerrain(std::move(terrain));
@@ -296,6 +309,25 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
         log << ',' << plannedBase->x() << ',' << plannedBase->y() << ',' << plannedBase->z();
       } else {
         log << ",,,";
+      }
+      const ControllerReport counts = controller->report();
+      log << ',' << counts.failedMpcUpdates << ',' << counts.fallbacks;
+      const std::array<PlannedFootTarget, 4> targets = controller->plannedFootTargets(obs->time);
+      for (std::size_t leg = 0; leg < 4; ++leg) {
+        const Eigen::Vector3d& foot = obs->feet[leg].position;
+        log << ',' << foot.x() << ',' << foot.y() << ',' << foot.z();
+        const PlannedFootTarget& target = targets[leg];
+        if (!target.valid) {
+          log << ",,,,,,,,,,";
+          continue;
+        }
+        // Foothold targets are FOOT frames 7.5 mm above the surface: 3 cm height tolerance.
+        const double margin = truth.faceMargin(target.foothold, 0.03);
+        log << ',' << target.reference.x() << ',' << target.reference.y() << ','
+            << target.reference.z() << ',' << target.foothold.x() << ',' << target.foothold.y()
+            << ',' << target.foothold.z() << ',' << target.touchdownTime << ','
+            << target.regionIndex << ',' << (std::isfinite(margin) ? margin : -9.0) << ','
+            << (target.contact ? std::nan("") : target.apexHeight);
       }
       log << '\n';
     }
