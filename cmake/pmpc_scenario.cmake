@@ -31,10 +31,12 @@ if(TARGET pmpc_sim AND TARGET pmpc_perception AND TARGET pmpc_locomotion)
   list(APPEND PMPC_CLI_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_scenario.cpp)
   list(APPEND PMPC_CLI_LIBRARIES pmpc_scenario)
 
-  # Metric calculators vs hand-built cases, and the loop with the stand controller (determinism,
-  # perception at 20 Hz). Walking tests: test_scenario_walking (skipped without the controller).
+  # Metric calculators vs hand-built cases, the loop with the stand controller (determinism,
+  # perception at 20 Hz, the start platform under the robot), foothold selection on stones.
+  # Walking tests: test_scenario_walking (skipped without the controller).
   pmpc_add_gtest(test_scenario
     SOURCES test/scenario/test_scenario_metrics.cpp test/scenario/test_scenario_loop.cpp
+            test/scenario/test_foothold_selection.cpp
     LIBS pmpc_scenario)
   pmpc_add_gtest(test_scenario_walking
     SOURCES test/scenario/test_scenario_walking.cpp

@@ -204,34 +204,53 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
   const double scheduleEnd =
       std::max(tf, modes.eventTimes.empty() ? tf : modes.eventTimes.back()) + 0.5;
 
-  auto project = [&](const Eigen::Vector3d& nominal, int leg, double t, FootPhase& phase,
-                     Eigen::Vector3d& foothold) {
+  // Hip in world at time t: base pose extrapolated; height never below the measured base (a
+  // nominal foothold on the floor of a gap must not lower the hip with it, or the 1 m deep
+  // floor wins (6.13)).
+  auto hipWorldAt = [&](int leg, double t, double nominalZ) {
+    const BasePose p = baseAt(t);
+    const auto& hip = hipsInBase_[static_cast<std::size_t>(leg)];
+    return Eigen::Vector3d(p.x + std::cos(p.yaw) * hip.x() - std::sin(p.yaw) * hip.y(),
+                           p.y + std::sin(p.yaw) * hip.x() + std::cos(p.yaw) * hip.y(),
+                           std::max(nominalZ + settings_.nominalHeight, x[S::kPosition + 2]));
+  };
+  // Stance [touchdown, liftoff] of the foothold to choose.
+  auto project = [&](const Eigen::Vector3d& nominal, int leg, double touchdown, double liftoff,
+                     FootPhase& phase, Eigen::Vector3d& foothold) {
     foothold = nominal;
     phase.halfSpaceA.resize(0, 3);
     phase.halfSpaceB.resize(0);
     phase.regionIndex = -1;
     if (!hasRegions)
       return;
-    const BasePose p = baseAt(t);
-    const auto& hip = hipsInBase_[static_cast<std::size_t>(leg)];
-    const Eigen::Vector3d hipWorld(
-        p.x + std::cos(p.yaw) * hip.x() - std::sin(p.yaw) * hip.y(),
-        p.y + std::sin(p.yaw) * hip.x() + std::cos(p.yaw) * hip.y(),
-        // Hip height for f_kin: never below the measured base
-        // (a nominal foothold on the floor of a gap must not lower
-        // the hip with it, or the 1 m deep floor wins (6.13)).
-        std::max(nominal.z() + settings_.nominalHeight, x[S::kPosition + 2]));
-    // f_kin of (6.13): penalize leg extension beyond the threshold.
+    // f_kin of (6.13), as the thesis defines it: leg extension beyond the threshold at touch-down
+    // and at lift-off (the hips of both instants), and a foothold across the body's sagittal
+    // plane (the opposite side). Stepping stones: with only the mid-stance hip, a foot stayed on
+    // a stone until it trailed the hip by the whole reach, and a left foot took the right stone.
+    const Eigen::Vector3d hipTouchdown = hipWorldAt(leg, touchdown, nominal.z());
+    const Eigen::Vector3d hipLiftoff = hipWorldAt(leg, liftoff, nominal.z());
+    const BasePose mid = baseAt(0.5 * (touchdown + liftoff));
+    const double side = (leg == 0 || leg == 2) ? 1.0 : -1.0;  // LF, LH left; RF, RH right
+    const Eigen::Vector2d left(-std::sin(mid.yaw), std::cos(mid.yaw));
+    const Eigen::Vector2d baseMid(mid.x, mid.y);
     const double wKin = settings_.kinematicWeight, maxExt = settings_.maxLegExtension;
-    perception::FootholdPenalty penalty = [hipWorld, wKin, maxExt](const Eigen::Vector3d& c) {
-      const double ext = (c - hipWorld).norm() - maxExt;
-      return ext > 0 ? wKin * ext * ext * 100.0 : 0.0;
+    perception::FootholdPenalty penalty = [=](const Eigen::Vector3d& c) {
+      const double extTouchdown = std::max((c - hipTouchdown).norm() - maxExt, 0.0);
+      const double extLiftoff = std::max((c - hipLiftoff).norm() - maxExt, 0.0);
+      const double crossing = std::max(-side * left.dot(c.head<2>() - baseMid), 0.0);
+      return wKin * 100.0 *
+             (extTouchdown * extTouchdown + extLiftoff * extLiftoff + crossing * crossing);
     };
+    // The distance term of (6.13) from a nominal foothold no lower than the leg reaches: over a
+    // gap the terrain under the hip is the floor (1 m below the stones), and the 3D distance from
+    // there would prefer the lowest stone around over the nearest one.
+    Eigen::Vector3d query = nominal;
+    query.z() = std::max(nominal.z(), 0.5 * (hipTouchdown.z() + hipLiftoff.z()) - maxExt);
     const auto region =
-        perception::computeConvexFootholdRegion(terrain->regions, nominal, {}, penalty);
+        perception::computeConvexFootholdRegion(terrain->regions, query, {}, penalty);
     if (!region)
       return;
-    const auto proj = perception::projectOntoRegions(terrain->regions, nominal, penalty);
+    const auto proj = perception::projectOntoRegions(terrain->regions, query, penalty);
     phase.halfSpaceA = region->A;
     phase.halfSpaceB = region->b;
     phase.regionIndex = region->regionIndex;
@@ -273,7 +292,7 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
             phase.touchdownNormal = previous->touchdownNormal;
           } else {
             Eigen::Vector3d ignored;
-            project(feetNow[li], l, t0, phase, ignored);
+            project(feetNow[li], l, phase.start, std::min(phase.end, scheduleEnd), phase, ignored);
           }
           // The standing foot cannot move: half-spaces (6.21) it already violates (it landed
           // early or off the planned polygon) are moved out to contain it with a margin, or
@@ -303,7 +322,8 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
             phase.regionIndex = old.regionIndex;
             phase.touchdownNormal = old.touchdownNormal;
           } else {
-            project(nominal, l, mid, phase, phase.touchdown);
+            project(nominal, l, phase.start, std::min(phase.end, scheduleEnd), phase,
+                    phase.touchdown);
           }
         }
         phase.liftoff = phase.touchdown;
