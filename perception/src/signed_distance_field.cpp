@@ -40,7 +40,7 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 template <bool kInside>
 int transformRun(const double* h, double layerZ, double* f, int available, bool leftAnchor,
                  const double* halfInverse, SdfLayerScratch& s) {
-  int* v = s.index.data();
+  std::ptrdiff_t* v = s.index.data();
   double* z = s.bound.data();
   double* g = s.offset.data();
   double* fv = s.centreCost.data();
@@ -49,8 +49,8 @@ int transformRun(const double* h, double layerZ, double* f, int available, bool 
   };
   // Lower envelope of the parabolas f[c] + (x - c)^2 (Felzenszwalb & Huttenlocher). The top of
   // the stack stays in registers.
-  int k = 0;
-  int c = 1;
+  std::ptrdiff_t k = 0;
+  std::ptrdiff_t c = 1;
   double cc = 1.0;    // c^2, exact in double
   double step = 3.0;  // (c + 1)^2 - c^2
   if (leftAnchor) {
@@ -66,12 +66,12 @@ int transformRun(const double* h, double layerZ, double* f, int available, bool 
     step = 5.0;
   }
   z[0] = -kInfinity;
-  int topCentre = v[0];
+  std::ptrdiff_t topCentre = v[0];
   double topOffset = g[0];
   double topBound = -kInfinity;
-  const auto push = [&](int centre, double cost, double offset) {
+  const auto push = [&](std::ptrdiff_t centre, double cost, double offset) {
     double bound = (offset - topOffset) * halfInverse[centre - topCentre];
-    if (bound <= topBound) {
+    if (__builtin_expect(bound <= topBound, 0)) {  // a pop: rarer than a plain push
       do {
         --k;
         topCentre = v[k];
@@ -96,32 +96,32 @@ int transformRun(const double* h, double layerZ, double* f, int available, bool 
     cc += step;
     step += 2.0;
   }
-  const int m = c - 1;
+  const std::ptrdiff_t m = c - 1;
   if (m < available) {
     push(m + 1, 0.0, cc);
   }
   z[k + 1] = kInfinity;
   // Envelope at the half-integer points x = p + 1/2 (between centres p and p + 1), fused with
   // the three-way minimum; the current parabola stays in registers.
-  int j = 0;
+  std::ptrdiff_t j = 0;
   double x = 0.5;
   double nextBound = z[1];
   while (nextBound < x) {
     ++j;
     nextBound = z[j + 1];
   }
-  double centre = v[j];
+  double centre = static_cast<double>(v[j]);
   double centreCost = fv[j];
   double d = x - centre;
   double previous = centreCost + d * d;  // E at the left border of run cell 0
-  for (int p = 0; p < m; ++p) {
+  for (std::ptrdiff_t p = 0; p < m; ++p) {
     x += 1.0;
     if (nextBound < x) {
       do {
         ++j;
         nextBound = z[j + 1];
       } while (nextBound < x);
-      centre = v[j];
+      centre = static_cast<double>(v[j]);
       centreCost = fv[j];
     }
     d = x - centre;
@@ -129,7 +129,7 @@ int transformRun(const double* h, double layerZ, double* f, int available, bool 
     f[p] = std::min({f[p], previous, current});
     previous = current;
   }
-  return m;
+  return static_cast<int>(m);
 }
 
 /// Transforms one line (n cells, heights h, costs f = ((z - h) / r)^2, in place) of a z-layer:

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -13,11 +14,12 @@ namespace pmpc::perception {
 
 /// Work arrays of one worker of the SDF build (sized to the box on the first build).
 struct SdfLayerScratch {
-  std::vector<double> cost;    ///< layer costs [j][i] (squared, cell units), transformed along x
-  std::vector<double> row;     ///< one row [j] of `cost`, gathered for the y pass
-  std::vector<int> index;      ///< parabola centres of the 1D lower envelope
-  std::vector<double> bound;   ///< envelope breakpoints
-  std::vector<double> offset;  ///< f[q] + q^2 of each envelope parabola
+  std::vector<double> cost;  ///< layer costs [j][i] (squared, cell units), transformed along x
+  std::vector<double> row;   ///< one row [j] of `cost`, gathered for the y pass
+  /// Parabola centres of the 1D lower envelope (pointer-width: they index without sign extension).
+  std::vector<std::ptrdiff_t> index;
+  std::vector<double> bound;       ///< envelope breakpoints
+  std::vector<double> offset;      ///< f[q] + q^2 of each envelope parabola
   std::vector<double> centreCost;  ///< f[q] of each envelope parabola
 };
 
