@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -30,6 +31,14 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 double millisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+/// CPU time of the whole process (all threads) [ms]: in lockstep nothing else runs during an MPC
+/// update, so its difference is the update's own work, independent of the machine's load.
+double processCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 bool allFinite(const RobotMeasurement& m) {
@@ -209,6 +218,8 @@ struct LocomotionController::Impl {
   mutable std::mutex statsMutex;
   ControllerStatistics counts;
   TimingSeries tickTimes, wbcTimes, mpcTotal, mpcLq, mpcQp, mpcLineSearch, mpcUpdateTimes;
+  TimingSeries mpcCpuTimes;     ///< lockstep updates only
+  bool lockstepUpdate = false;  ///< inside mpcUpdate(measurement): simulated time waits
 };
 
 LocomotionController::Impl::Impl(const LocomotionControllerSettings& s)
@@ -380,7 +391,7 @@ void LocomotionController::reset(const RobotMeasurement& m) {
     std::lock_guard<std::mutex> lock(d.statsMutex);
     d.counts = ControllerStatistics();
     for (TimingSeries* series : {&d.tickTimes, &d.wbcTimes, &d.mpcTotal, &d.mpcLq, &d.mpcQp,
-                                 &d.mpcLineSearch, &d.mpcUpdateTimes}) {
+                                 &d.mpcLineSearch, &d.mpcUpdateTimes, &d.mpcCpuTimes}) {
       series->clear();
     }
   }
@@ -419,13 +430,17 @@ bool LocomotionController::mpcUpdate(const RobotMeasurement& m) {
   while (d.nextMpcTime <= m.time + 1e-9) {
     d.nextMpcTime += settings_.mpcPeriod;
   }
-  return mpcUpdate();
+  d.lockstepUpdate = true;
+  const bool published = mpcUpdate();
+  d.lockstepUpdate = false;
+  return published;
 }
 
 bool LocomotionController::mpcUpdate() {
   Impl& d = *impl_;
   std::lock_guard<std::mutex> mpcLock(d.mpcMutex);
   const auto start = Clock::now();
+  const double cpuStart = processCpuMs();
   double t = 0.0;
   std::array<bool, 4> early{{false, false, false, false}};
   {
@@ -490,7 +505,10 @@ bool LocomotionController::mpcUpdate() {
     d.mpcLineSearch.add(update.timing.lineSearchMs);
   }
   d.mpcUpdateTimes.add(elapsed);
-  if (elapsed > 1e3 * settings_.mpcPeriod) {
+  if (d.lockstepUpdate) {
+    // Simulated time waits for the update: no deadline, its CPU time is the figure.
+    d.mpcCpuTimes.add(processCpuMs() - cpuStart);
+  } else if (elapsed > 1e3 * settings_.mpcPeriod) {
     ++d.counts.mpcDeadlineMisses;
   }
   return published;
@@ -672,6 +690,7 @@ ControllerStatistics LocomotionController::statistics() const {
   s.mpcQp = d.mpcQp.summary();
   s.mpcLineSearch = d.mpcLineSearch.summary();
   s.mpcUpdate = d.mpcUpdateTimes.summary();
+  s.mpcCpu = d.mpcCpuTimes.summary();
   return s;
 }
 

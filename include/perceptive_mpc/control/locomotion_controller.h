@@ -97,11 +97,13 @@ struct ControllerStatistics {
   long stalePolicyTicks = 0;  ///< stance hold after a policy expired
   long wbcFailures = 0;       ///< QP did not solve (equality-only solution used)
   long invalidMeasurements = 0;
-  long tickExceptions = 0;       ///< anything thrown inside tick() (caught, last torques kept)
-  long mpcUpdates = 0;           ///< attempted
-  long mpcFailures = 0;          ///< unsuccessful updates (last valid policy kept)
-  long mpcExceptions = 0;        ///< thrown inside the MPC update (caught, counted as failure)
-  long mpcDeadlineMisses = 0;    ///< updates longer than mpcPeriod (wall time)
+  long tickExceptions = 0;  ///< anything thrown inside tick() (caught, last torques kept)
+  long mpcUpdates = 0;      ///< attempted
+  long mpcFailures = 0;     ///< unsuccessful updates (last valid policy kept)
+  long mpcExceptions = 0;   ///< thrown inside the MPC update (caught, counted as failure)
+  /// Real time only (mpcUpdate() from the MPC thread): updates longer than mpcPeriod (wall
+  /// time). Lockstep updates (mpcUpdate(measurement)) have no deadline: see mpcCpu.
+  long mpcDeadlineMisses = 0;
   long regainContactTicks = 0;   ///< foot-ticks with kRegainContact (6.6.1)
   long earlyContactTicks = 0;    ///< foot-ticks with kEarlyContact
   long ignoredContactTicks = 0;  ///< foot-ticks with kIgnoredContact
@@ -111,6 +113,7 @@ struct ControllerStatistics {
   /// Wall-clock timings [ms].
   TimingSummary mpcTotal, mpcLq, mpcQp, mpcLineSearch;  ///< per MPC update (solver's own)
   TimingSummary mpcUpdate;  ///< whole mpcUpdate() incl. references and policy hand-over
+  TimingSummary mpcCpu;     ///< lockstep: process CPU time (all threads) per mpcUpdate() [ms]
   TimingSummary tick;       ///< whole tick()
   TimingSummary wbc;        ///< WholeBodyController::update inside tick()
 };
