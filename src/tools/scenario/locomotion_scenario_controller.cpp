@@ -74,6 +74,7 @@ ControllerReport LocomotionScenarioController::report() const {
                        {"linesearch", figures(s.mpcLineSearch)},
                        {"total", figures(s.mpcTotal)},
                        {"mpc_update", figures(s.mpcUpdate)},
+                       {"mpc_update_cpu", figures(s.mpcCpu)},
                        {"wbc", figures(s.wbc)},
                        {"tick", figures(s.tick)}};
   r.mpcUpdates = s.mpcUpdates - s.mpcFailures;

@@ -219,7 +219,7 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
       mpcMs.push_back(ms);
       failedUpdates += mpcOk ? 0 : 1;
       if (ms > 1e3 * mpcPeriod) {
-        ++loopDeadlineMisses;  // in real time this update would have been late
+        ++loopDeadlineMisses;  // lockstep: simulated time waited; in real time it would be late
       }
     }
     Eigen::VectorXd tau;
@@ -438,13 +438,15 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
   j["terrain_updates"] = terrainUpdates;
   j["controller"] = counters;
   // Wall-time figures (machine dependent).
-  // Both count updates longer than the MPC period (the loop around updateMpc, the controller
-  // inside it): the same events, so the larger count, not the sum.
-  j["deadline_misses"] = std::max(loopDeadlineMisses, report.deadlineMisses);
+  // Real-time deadline misses as the controller counts them (none in lockstep, where simulated
+  // time waits for the MPC); lockstep updates longer than the MPC period on this machine are
+  // under timing (with the updates' CPU time in timing.parts.mpc_update_cpu).
+  j["deadline_misses"] = report.deadlineMisses;
   j["realtime_factor"] = totalWallS > 0.0 ? simulated / totalWallS : 0.0;
   nlohmann::json timing;
   timing["parts"] = mpcParts;  // as the controller reports them (MPC parts, WBC, tick)
   timing["mpc_update"] = timingStats(mpcMs);
+  timing["lockstep_updates_over_period"] = loopDeadlineMisses;
   timing["controller_tick"] = timingStats(controllerMs);
   if (!report.wbcTimingsMs.empty()) {
     timing["wbc"] = timingStats(report.wbcTimingsMs);
