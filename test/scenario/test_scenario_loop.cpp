@@ -187,21 +187,22 @@ TEST(ScenarioLoop, PerceivedStonesAheadMatchTheScene) {
 TEST(ScenarioLoop, StartPlatformUnderTheRobotIsPerceivedAtItsHeight) {
   // The cameras never see the cells under the standing robot; without the start-up fill under the
   // feet (PerceptionLoop::initializeUnderFeet) inpainting puts the floor 1 m below there. Ground
-  // truth: the start platform's top, z = 0, over |x|, |y| <= 0.5 m.
+  // truth: the start platform's top, z = 0, over |x| <= 1 m, |y| <= 0.5 m.
   auto record = std::make_shared<Record>();
   const ScenarioSpec spec = standOnTheStones(1, 0.3, record);
   ASSERT_TRUE(record->lastTerrain);
   ASSERT_NEAR(spec.scene.heightAt(0.0, 0.0), 0.0, 1e-12);
-  // The feet stand at +-0.37 x +-0.16 m: their rectangle and a few cells around it.
+  // The feet stand at +-0.37 x +-0.16 m; the cameras see the ground from 0.86 m ahead of and
+  // behind the base: everything in between must read as the platform.
   int checked = 0;
-  for (double x = -0.4; x <= 0.4 + 1e-9; x += 0.04) {
+  for (double x = -0.8; x <= 0.8 + 1e-9; x += 0.04) {
     for (double y = -0.2; y <= 0.2 + 1e-9; y += 0.04) {
       EXPECT_NEAR(pmpc::locomotion::terrainHeight(record->lastTerrain.get(), NAN, x, y), 0.0, 0.02)
           << "at " << x << ", " << y;
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 21 * 11);
+  EXPECT_EQ(checked, 41 * 11);
 }
 
 TEST(ScenarioLoop, LimpRobotFallsAndFails) {

@@ -268,6 +268,13 @@ TEST(ScenarioDefinition, DefaultsCommandsAndBadOptions) {
   EXPECT_DOUBLE_EQ(stones.goalDistance, stones.scene.goal.x() - stones.scene.start.x());
   options.seed = 4;
   EXPECT_NE(makeScenario(options).scene.boxes[5].center, stones.scene.boxes[5].center);
+  // The start platform reaches 1 m ahead of the start: the first row lies beyond the front
+  // camera's near limit (0.86 m ahead of the base: 0.53 m + 0.545 m / tan(30 + 28.6 deg)).
+  for (const auto& box : stones.scene.boxes) {
+    if (box.center.x() > stones.scene.start.x() && box.size.x() < 0.5) {  // stones, not platforms
+      EXPECT_GE(box.center.x() - 0.5 * box.size.x() - stones.scene.start.x(), 0.86);
+    }
+  }
 
   options.name = "push";
   const ScenarioSpec push = makeScenario(options);

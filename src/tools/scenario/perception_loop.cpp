@@ -31,7 +31,7 @@ void PerceptionLoop::fuse(const std::vector<sim::PointCloud>& clouds,
 }
 
 int PerceptionLoop::initializeUnderFeet(const std::array<sim::FootContact, 4>& feet) {
-  if (footprintInitialized_ ||
+  if (footprintInitialized_ || fusedPoints_ == 0 ||
       !std::all_of(feet.begin(), feet.end(),
                    [](const sim::FootContact& f) { return f.inContact; })) {
     return 0;

@@ -29,9 +29,13 @@ class PerceptionLoop {
     double sdfBelow = 1.0;
     double sdfAbove = 0.4;
     /// Start-up under the robot (fillUnobservedFootprint): margin around the polygon of the four
-    /// standing feet [m]. 0.1 m keeps the fill on the 1 x 1 m start platform of the stepping
-    /// stones (ANYmal C stands on feet at about +-0.37 m x +-0.16 m around the base).
-    double footprintMargin = 0.10;
+    /// standing feet [m]. It covers the cameras' near blind zone: the front and rear cameras
+    /// (30 deg down, 1 rad vertical field of view, config/sim.yaml) see the ground only from
+    /// 0.86 m ahead of / behind the base, and the feet stand at +-0.37 m: cells between 0.47 and
+    /// 0.86 m are never observed by a robot that walks forward from there (they leave the blind
+    /// zone behind the robot). The robot must start on ground that is flat that far (as with
+    /// elevation mapping's initialization box); the stepping stones' start platform is 2 m long.
+    double footprintMargin = 0.5;
     /// Height variance of the filled cells [m^2] (1 cm sigma, as a near-range measurement).
     double footprintVariance = 1e-4;
     /// FOOT frame origin above the sole at contact [m]: URDF foot sphere r 0.03 m centred
@@ -44,10 +48,11 @@ class PerceptionLoop {
   /// Fuses the clouds of one control period; the map first moves to the base (x, y).
   void fuse(const std::vector<sim::PointCloud>& clouds, const Eigen::Vector3d& basePosition);
 
-  /// Once, the first time all four feet are in contact: the empty cells under the robot take the
-  /// plane through the soles of the feet (fillUnobservedFootprint, elevation mapping's map
-  /// initialization under the robot). Call after fuse(), so that cells the cameras did see keep
-  /// their measurements. Returns the number of cells filled (0 on every later call).
+  /// Once, the first time all four feet are in contact after clouds were fused: the empty cells
+  /// under and around the robot take the plane through the soles of the feet
+  /// (fillUnobservedFootprint, elevation mapping's map initialization under the robot). Call
+  /// after fuse(): cells the cameras saw keep their measurements (the floor beside a platform is
+  /// not overwritten). Returns the number of cells filled (0 on every later call).
   int initializeUnderFeet(const std::array<sim::FootContact, 4>& feet);
 
   /// If `time` reached the next update time and the map holds data: runs the pipeline and returns

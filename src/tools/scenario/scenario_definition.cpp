@@ -120,7 +120,14 @@ ScenarioSpec makeScenario(const ScenarioOptions& options) {
     defaultGround = "soft";
     defaultGoal = 5.0;
   } else if (name == "stepping_stones") {
-    spec.scene = sim::makeTerrain("stepping_stones", options.seed);
+    // Thesis 5.5 stones after a 2 m start platform (the generator's default is 1 m): the front
+    // camera (30 deg down, 1 rad vertical field of view, config/sim.yaml) sees the ground only
+    // from 0.86 m ahead of the base, so from the middle of a 1 m platform the first row
+    // (0.5..0.8 m) was never observed (the map keeps what it saw, and that row left the view
+    // before it entered it): inpainting put the floor there and the plan leapt 60 cm onto row 2.
+    sim::SteppingStonesParams stones;
+    stones.platformLength = kSteppingStonesPlatformLength;
+    spec.scene = sim::makeSteppingStones(stones, options.seed);
     spec.groundPlaneSteppable = false;
     defaultSpeed = 0.25;
     defaultGoal = courseLength(spec.scene);

@@ -15,6 +15,10 @@
 
 namespace pmpc::scenario {
 
+/// Length along x of the stepping stones' start (and end) platform [m]: the standing robot's
+/// cameras must see the first row of stones (scenario_definition.cpp).
+constexpr double kSteppingStonesPlatformLength = 2.0;
+
 /// What the user may override (NaN / empty / 0 = the scenario's default).
 struct ScenarioOptions {
   std::string name;
