@@ -31,6 +31,9 @@ MpcUpdate Mpc::update(scalar_t t, const vector_t& x, const TargetTrajectories& t
   out.timing.qpMs = result.timing.qpMs;
   out.timing.lineSearchMs = result.timing.lineSearchMs;
   out.timing.totalMs = result.timing.totalMs;
+  if (!result.metrics.empty()) {
+    out.lastIteration = result.metrics.back();
+  }
   if (result.success) {
     policy_ = solver_.policy();
     if (buffer_) {

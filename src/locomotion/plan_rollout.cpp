@@ -1,9 +1,14 @@
 #include "perceptive_mpc/locomotion/plan_rollout.h"
 
+#include <cxxabi.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <typeinfo>
 
 #include "ocs2_core/dynamics/discretization.h"
 #include "perceptive_mpc/locomotion/foot_kinematics.h"
@@ -29,7 +34,65 @@ double planDefect(const LocomotionMpc& mpc, ocs2::DiscretizationWorkspace& ws,
   }
   return worst;
 }
+/// Class name without namespaces (diagnostics only).
+std::string className(const std::type_info& type) {
+  int status = 0;
+  std::unique_ptr<char, void (*)(void*)> demangled(
+      abi::__cxa_demangle(type.name(), nullptr, nullptr, &status), std::free);
+  std::string name = status == 0 && demangled ? demangled.get() : type.name();
+  const std::size_t colon = name.rfind("::");
+  return colon == std::string::npos ? name : name.substr(colon + 2);
+}
 }  // namespace
+
+std::vector<TermCost> policyCostBreakdown(const LocomotionMpc& mpc, const ocs2::Policy& policy) {
+  const ocs2::OptimalControlProblem& shaped = *mpc.problem().shaped;
+  const ocs2::OptimalControlProblem& original = *mpc.problem().original;
+  // The loopshaped problem wraps the original terms in the same order (plus its input cost).
+  std::vector<TermCost> out;
+  for (std::size_t i = 0; i < shaped.stageCosts.size(); ++i) {
+    TermCost term;
+    term.name = i < original.stageCosts.size() ? className(typeid(*original.stageCosts[i]))
+                                               : className(typeid(*shaped.stageCosts[i]));
+    out.push_back(term);
+  }
+  for (std::size_t i = 0; i < shaped.softInequalities.size(); ++i) {
+    TermCost term;
+    term.name = className(typeid(original.softInequalities[i]->constraint()));
+    out.push_back(term);
+  }
+  TermCost terminal;
+  terminal.name = "terminal";
+  const ocs2::TargetTrajectories& targets = mpc.lastTargets().targets;
+  for (std::size_t k = 0; k + 1 < policy.times.size(); ++k) {
+    const double h = policy.times[k + 1] - policy.times[k];
+    if (h <= 1e-9)
+      continue;  // event node
+    ocs2::StageInfo info;
+    info.time = policy.times[k];
+    info.mode = policy.modeSchedule.modeAt(info.time + 0.5 * h);
+    info.targets = &targets;
+    std::size_t j = 0;
+    for (const auto& c : shaped.stageCosts)
+      out[j++].cost += h * c->value(info, policy.states[k], policy.inputs[k]);
+    for (const auto& c : shaped.softInequalities) {
+      out[j].cost += h * c->value(info, policy.states[k], policy.inputs[k]);
+      out[j].minValue =
+          std::min(out[j].minValue, c->minimumValue(info, policy.states[k], policy.inputs[k]));
+      ++j;
+    }
+  }
+  if (!policy.times.empty()) {
+    ocs2::StageInfo info;
+    info.time = policy.times.back();
+    info.mode = policy.modeSchedule.modeAt(info.time);
+    info.targets = &targets;
+    for (const auto& c : shaped.terminalCosts)
+      terminal.cost += c->value(info, policy.states.back());
+  }
+  out.push_back(terminal);
+  return out;
+}
 
 PlanRolloutResult runPlanRollout(LocomotionMpc& mpc, const Eigen::VectorXd& initialState,
                                  const TwistCommand& command, const PlanRolloutSettings& settings) {
@@ -58,6 +121,8 @@ PlanRolloutResult runPlanRollout(LocomotionMpc& mpc, const Eigen::VectorXd& init
       result.timings.push_back(update.timing);
       result.maxTheta = std::max(result.maxTheta, update.theta);
       result.lastCost = update.cost;
+      if (settings.onUpdate)
+        settings.onUpdate(t, X, update);
       if (mpc.policy().empty())
         throw std::runtime_error("runPlanRollout: the first MPC update failed: " + update.message);
       const double defect = planDefect(mpc, defectWs, defectNext);

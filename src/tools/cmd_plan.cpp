@@ -3,6 +3,7 @@
 // MRT), one SQP iteration every 10 ms. Terrain from the simulator's scene generators.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ int runPlan(const std::vector<std::string>& args) {
   parser.addInt("seed", 1, "", "terrain seed");
   parser.addInt("threads", 2, "", "MPC threads (overrides the config)");
   parser.addString("config", "", "locomotion settings YAML (default: config/locomotion.yaml)");
+  parser.addString("log", "",
+                   "CSV file, one row per MPC update: base pose, SQP merit / theta / step size / "
+                   "line-search branch, cost and min h of every term (empty: none)");
   if (!parser.parse(args))
     return 0;
   const std::string terrainName = parser.getString("terrain");
@@ -96,6 +100,35 @@ int runPlan(const std::vector<std::string>& args) {
   rollout.duration = duration;
   rollout.flatGroundHeight = groundAtStart;
   rollout.groundTruthHeight = [&scene](double x, double y) { return scene.heightAt(x, y); };
+  std::ofstream log;
+  if (!parser.getString("log").empty()) {
+    log.open(parser.getString("log"));
+    if (!log)
+      throw pmpc::cli::UsageError("--log: cannot write '" + parser.getString("log") + "'");
+    bool header = true;
+    rollout.onUpdate = [&](double t, const Eigen::VectorXd& x, const ocs2::MpcUpdate& update) {
+      const auto terms = policyCostBreakdown(mpc, mpc.mpc().solver().policy());
+      const ocs2::SqpIterationMetrics& it = update.lastIteration;
+      const Eigen::VectorXd xRef = mpc.lastTargets().targets.stateAt(t);
+      if (header) {
+        log << "t,x,y,z,yaw,pitch,roll,z_ref,pitch_ref,status,merit_cost,theta,alpha,branch,"
+               "step_norm,min_soft,max_dynamics,max_equality";
+        for (const auto& term : terms)
+          log << ',' << term.name << "_cost," << term.name << "_min";
+        log << '\n';
+        header = false;
+      }
+      log << t << ',' << x[3] << ',' << x[4] << ',' << x[5] << ',' << x[0] << ',' << x[1] << ','
+          << x[2] << ',' << xRef[5] << ',' << xRef[1] << ',' << ocs2::toString(update.status) << ','
+          << it.cost << ',' << it.theta << ',' << it.alpha << ',' << ocs2::toString(it.branch)
+          << ',' << it.stepNorm << ',' << it.minSoftConstraint << ',' << it.maxDynamicsViolation
+          << ',' << it.maxEqualityViolation;
+      for (const auto& term : terms) {
+        log << ',' << term.cost << ',' << term.minValue;
+      }
+      log << '\n';
+    };
+  }
   pmpc::cli::progress("plan", "planning " + std::to_string(duration) + " s of '" +
                                   parser.getString("gait") + "' on '" + terrainName + "'");
   const PlanRolloutResult plan = runPlanRollout(mpc, X, command, rollout);

@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -21,6 +22,9 @@ struct PlanRolloutSettings {
   /// Optional true terrain height h(x, y) (e.g. the simulator scene): stance feet are compared
   /// with it (PlanRolloutResult::worstStanceHeightError).
   std::function<double(double, double)> groundTruthHeight;
+  /// Optional: called after every MPC update with its time, the state it planned from and its
+  /// outcome (diagnostics, `pmpc plan --log`).
+  std::function<void(double, const Eigen::VectorXd&, const ocs2::MpcUpdate&)> onUpdate;
 };
 
 /// What the planning loop measured.
@@ -43,6 +47,18 @@ struct PlanRolloutResult {
   double minKneeClearance = std::numeric_limits<double>::infinity();
   double maxHorizontalDeviation = 0.0;  ///< max |p_xy(t) - p_xy(0)| [m]
 };
+
+/// Cost of one term of the loopshaped problem over a plan: the integral of its stage cost over
+/// the nodes (h-weighted, as in the SQP merit) and, for a soft inequality, its smallest h.
+struct TermCost {
+  std::string name;  ///< term class (soft inequalities: the constraint's class)
+  double cost = 0.0;
+  double minValue = std::numeric_limits<double>::infinity();  ///< soft inequalities only
+};
+
+/// Per-term costs of `policy` (the MPC's current iterate: mpc.mpc().solver().policy()) against
+/// the references of the last update: which term dominates an update.
+std::vector<TermCost> policyCostBreakdown(const LocomotionMpc& mpc, const ocs2::Policy& policy);
 
 /// Dummy-MRT loop: the MPC plans from the state its own policy predicts. Every tick the
 /// loopshaped MPC model is integrated (RK2) under the feedback policy u = u* + K (x - x*); every

@@ -28,6 +28,9 @@ struct MpcUpdate {
   scalar_t cost = 0.0;
   scalar_t theta = 0.0;
   MpcTiming timing;
+  /// Metrics of the last SQP iteration of this update (merit, theta, accepted step size and
+  /// line-search branch, min soft constraint): what `pmpc plan --log` records per update.
+  SqpIterationMetrics lastIteration;
 };
 
 /// Receding-horizon wrapper: (t, x_hat, targets, mode schedule) -> Policy over [t, t + T].
