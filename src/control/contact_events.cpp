@@ -37,7 +37,6 @@ ContactEventOutcome evaluateContactEvents(const std::array<bool, 4>& planned,
 }
 
 std::array<bool, 4> updateEarlyContactReports(const ContactEventOutcome& events,
-                                              const std::array<bool, 4>& measured,
                                               const std::array<double, 4>& timeToTouchdown,
                                               double time, std::array<double, 4>& reportUntil) {
   constexpr double kTimeTolerance = 1e-9;  // accumulated-clock rounding
@@ -45,8 +44,8 @@ std::array<bool, 4> updateEarlyContactReports(const ContactEventOutcome& events,
   for (std::size_t i = 0; i < 4; ++i) {
     if (events.events[i] == ContactEvent::kEarlyContact) {
       reportUntil[i] = time + timeToTouchdown[i];
-    } else if (!measured[i] || time >= reportUntil[i] - kTimeTolerance) {
-      reportUntil[i] = -std::numeric_limits<double>::infinity();  // lifted again, or touched down
+    } else if (time >= reportUntil[i] - kTimeTolerance) {
+      reportUntil[i] = -std::numeric_limits<double>::infinity();  // the gait's touchdown
     }
     report[i] = time < reportUntil[i] - kTimeTolerance;
   }

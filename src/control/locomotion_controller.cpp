@@ -621,7 +621,7 @@ void LocomotionController::Impl::tickImpl(const RobotMeasurement& m,
     // The MPC plans from the state before this tick: [x(t); s(t)], with the early contacts
     // reported until their planned touchdowns (updateEarlyContactReports).
     const std::array<bool, 4> early =
-        updateEarlyContactReports(events, m.footContacts, touchdown, m.time, earlyContactUntil);
+        updateEarlyContactReports(events, touchdown, m.time, earlyContactUntil);
     publishMpcState(m.time, adapter.augmentedState(), early);
   } else {
     mode = TickMode::kStanceHold;

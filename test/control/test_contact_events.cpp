@@ -38,7 +38,7 @@ TEST(ContactEvents, OutcomeForWbcAndMpc) {
 
 // RF (leg 1) swings with its touchdown planned at t = 1.05 and lands at 1.00. The first plan
 // after the report has RF in contact (as planned from then on); the report must go on until
-// 1.05 (the gait's touchdown), and stop when the foot bounces off.
+// 1.05 (the gait's touchdown), also while the foot bounces off in between.
 TEST(ContactEvents, EarlyContactIsReportedUntilItsPlannedTouchdown) {
   const ContactEventSettings s;
   const double none = std::numeric_limits<double>::infinity();
@@ -50,27 +50,23 @@ TEST(ContactEvents, EarlyContactIsReportedUntilItsPlannedTouchdown) {
     measured[1] = rfMeasured;
     const std::array<double, 4> touchdown{{0.0, rfPlanned ? 0.0 : 1.05 - t, 0.0, 0.0}};
     return updateEarlyContactReports(evaluateContactEvents(planned, measured, touchdown, s),
-                                     measured, touchdown, t, until)[1];
+                                     touchdown, t, until)[1];
   };
   EXPECT_FALSE(tick(0.9975, false, false));  // swinging as planned
   EXPECT_TRUE(tick(1.0, false, true));       // early touchdown
   EXPECT_TRUE(tick(1.0025, false, true));    // same plan, still early
   EXPECT_TRUE(tick(1.01, true, true));       // the new plan has RF down: still reported
+  EXPECT_TRUE(tick(1.02, true, false));      // bounced: regaining, the plan stays closed
   EXPECT_TRUE(tick(1.0475, true, true));
   EXPECT_FALSE(tick(1.05, true, true));  // the gait's own touchdown: nothing left to report
   EXPECT_FALSE(tick(1.06, true, true));
-
-  // Bounce: reported after the touchdown, not any more once the foot is off the ground.
+  // A contact far from any planned touchdown is ignored, not reported.
   until.fill(-none);
-  EXPECT_TRUE(tick(1.0, false, true));
-  EXPECT_TRUE(tick(1.01, true, true));
-  EXPECT_FALSE(tick(1.0125, true, false));  // regain contact instead
-  EXPECT_FALSE(tick(1.015, true, true));    // back down on a plan that has it in contact
-  // Other legs (as planned) are never reported.
-  const std::array<bool, 4> report =
-      updateEarlyContactReports(evaluateContactEvents(down, down, {{0.0, 0.0, 0.0, 0.0}}, s), down,
-                                {{0.0, 0.0, 0.0, 0.0}}, 2.0, until);
-  EXPECT_EQ(report, (std::array<bool, 4>{{false, false, false, false}}));
+  const std::array<bool, 4> liftedRf{{true, false, true, true}};
+  const std::array<double, 4> far{{0.0, 0.3, 0.0, 0.0}};
+  EXPECT_EQ(
+      updateEarlyContactReports(evaluateContactEvents(liftedRf, down, far, s), far, 2.0, until),
+      (std::array<bool, 4>{{false, false, false, false}}));
 }
 
 }  // namespace

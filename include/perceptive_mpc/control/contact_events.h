@@ -46,14 +46,16 @@ ContactEventOutcome evaluateContactEvents(const std::array<bool, 4>& planned,
                                           const ContactEventSettings& settings);
 
 /// The early contacts to report to the MPC at this tick (6.6.1). A leg classified kEarlyContact
-/// is reported from now until its planned touchdown (time + timeToTouchdown), for as long as it
-/// is measured in contact: the next plan has the leg in contact, so against that plan it is no
-/// longer "early", but the MPC rebuilds its schedule from the gait at every update and would
-/// put the leg back into swing as soon as the report stopped (the plan then flipped between the
-/// two legs of a diagonal pair at every update). `reportUntil` [s] is the per-leg state across
-/// ticks (-infinity: nothing reported; reset it so).
+/// is reported from now until its planned touchdown (time + timeToTouchdown). The next plan has
+/// the leg in contact, so against that plan it is no longer "early", but the MPC rebuilds its
+/// schedule from the gait at every update and would put the leg back into swing as soon as the
+/// report stopped (the plan flipped between the two legs of a diagonal pair at every update).
+/// A foot that bounces off again stays reported: the plan keeps it closed and the execution
+/// regains contact (kRegainContact, as the thesis assumes the mismatch short). Re-opening it
+/// re-planned the swing from now to the touchdown as a full swing of a few ten ms, which threw
+/// the foot 0.28 m up (the fall after the push of `pmpc scenario push`). `reportUntil` [s] is
+/// the per-leg state across ticks (-infinity: nothing reported; reset it so).
 std::array<bool, 4> updateEarlyContactReports(const ContactEventOutcome& events,
-                                              const std::array<bool, 4>& measured,
                                               const std::array<double, 4>& timeToTouchdown,
                                               double time, std::array<double, 4>& reportUntil);
 
