@@ -13,6 +13,9 @@ namespace pmpc::locomotion {
 using S = SwitchedModelState;
 
 namespace {
+/// Share of the swing reference's own clearance that the mid-swing margin may take (above).
+constexpr double kReferenceClearanceShare = 0.5;
+
 const perception::SignedDistanceField* sdfOf(const ReferenceHolder* holder) {
   if (!holder || !holder->feet || !holder->feet->terrain || holder->feet->terrain->sdf.empty())
     return nullptr;
@@ -34,7 +37,18 @@ int CollisionConstraint::numConstraints(const ocs2::StageInfo& info) const {
 double CollisionConstraint::swingFootRelaxation(const FootPhase& phase, double t) const {
   const double s =
       std::clamp((t - phase.start) / std::max(phase.end - phase.start, 1e-6), 0.0, 1.0);
-  const double bump = settings_.midSwingMargin * 4.0 * s * (1.0 - s);
+  // Mid-swing margin, but never more than half the clearance of the swing reference itself:
+  // the bare bump 4 m s (1 - s) rises at 4 m / T (0.46 m/s for a 0.35 s trot swing), faster than
+  // the 0.2 m/s lift-off (and 0.4 m/s touch-down) of the reference, so the reference foot came
+  // within 3.7 mm of the required distance right after lift-off: below delta (5 mm), on the
+  // quadratic branch of the barrier at every lift-off, and violated by any centimetre of
+  // tracking error, on a direction the swing equality (6.25 ff.) pins.
+  double bump = settings_.midSwingMargin * 4.0 * s * (1.0 - s);
+  const perception::SignedDistanceField* sdf = sdfOf(references_.get());
+  if (sdf != nullptr && !phase.contact) {
+    const double referenceClearance = sdf->value(phase.swing.position(t)) - settings_.footRadius;
+    bump = std::min(bump, kReferenceClearanceShare * std::max(0.0, referenceClearance));
+  }
   // A foot lifting off closer to the map than its sphere radius (perceived terrain above the
   // real one) starts relaxed by that much and is guided out along a cubic (6.23).
   const double belowMap = std::min(0.0, phase.liftoffClearance - settings_.footRadius);

@@ -274,6 +274,39 @@ TEST(CollisionConstraint, SwingRelaxationVanishesAtContactAndGuidesBackFromBelow
   EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.4), 0.0, 1e-12);
 }
 
+// The swing-foot row h = d_SDF(p) - r - d_min(t) along the trot's own swing reference (0.35 s,
+// lift-off 0.2 m/s, touch-down 0.4 m/s, apex 0.1 m, FOOT frame 7.5 mm above flat ground): the
+// reference must sit in the barrier's log branch (h >= delta = 5 mm) over the whole swing, or
+// every lift-off starts on the quadratic branch. Reference: the flat ground's distance is the
+// height of the point. The mid-swing margin (0.04 m) must still be required at the apex.
+TEST(CollisionConstraint, SwingReferenceKeepsTheFootRowsInTheLogBranch) {
+  auto feet = std::make_shared<FootReferences>();
+  feet->terrain = sdfTerrain(0.0);
+  auto holder = std::make_shared<ReferenceHolder>();
+  holder->feet = feet;
+  CollisionConstraint collision(robot(), holder);
+  const double offset = 0.0075, delta = 0.005;
+  FootPhase swing;
+  swing.contact = false;
+  swing.start = 1.0;
+  swing.end = 1.35;
+  swing.liftoff = Eigen::Vector3d(-0.1, 0.2, offset);
+  swing.touchdown = Eigen::Vector3d(0.1, 0.2, offset);
+  swing.liftoffClearance = offset;
+  swing.swing = SwingTrajectory(swing.start, swing.end, swing.liftoff, swing.touchdown,
+                                offset + 0.1, 0.2, 0.4);
+  double lowest = 1e9;
+  for (int i = 0; i <= 350; ++i) {
+    const double t = swing.start + 0.001 * i;
+    const double h = swing.swing.position(t).z() - collision.swingFootRelaxation(swing, t);
+    lowest = std::min(lowest, h);
+  }
+  EXPECT_GE(lowest, delta);
+  EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.175), 0.04, 1e-9);
+  EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.0), 0.0, 1e-9);
+  EXPECT_NEAR(collision.swingFootRelaxation(swing, 1.35), 0.0, 1e-9);
+}
+
 namespace {
 /// Two quadratic models (and the values of their terms) agree to rounding.
 void expectSameModel(const ocs2::ScalarFunctionQuadraticApproximation& qa,
