@@ -76,7 +76,8 @@ WalkResult walk(const std::vector<Phase>& phases, const std::string& logPath,
     log << "t,x,y,z,yaw,pitch,roll,vx,vy,vz,plan_LF,plan_RF,plan_LH,plan_RH,meas_LF,meas_RF,"
            "meas_LH,meas_RH,fz_LF,fz_RF,fz_LH,fz_RH,ref_fz_LF,ref_fz_RF,ref_fz_LH,ref_fz_RH,"
            "mode,max_torque,mpc_failures,ft_LF,ft_RF,ft_LH,ft_RH,plan_x,plan_z,plan_vx_base,"
-           "vx_base\n";
+           "vx_base,footz_LF,footz_RF,footz_LH,footz_RH,reffz_LF,reffz_RF,reffz_LH,reffz_RH,"
+           "footx_LF,reffx_LF\n";
   }
   WalkResult result;
   result.startX = world->observation().q[0];
@@ -153,8 +154,15 @@ WalkResult walk(const std::vector<Phase>& phases, const std::string& logPath,
         for (std::size_t i = 0; i < 4; ++i)
           log << ',' << next.feet[i].force.head<2>().norm();
         const locomotion::Vector24d& planned24 = controller.lastPlannedState();
-        log << ',' << planned24[3] << ',' << planned24[5] << ',' << planned24[9] << ',' << obs.v[0]
-            << '\n';
+        log << ',' << planned24[3] << ',' << planned24[5] << ',' << planned24[9] << ',' << obs.v[0];
+        const PlanSnapshot plan = controller.latestPlan();
+        for (std::size_t i = 0; i < 4; ++i)
+          log << ',' << next.feet[i].position.z();
+        for (int i = 0; i < 4; ++i)
+          log << ',' << (plan.feet ? plan.feet->position(i, t).z() : 0.0);
+        log << ',' << next.feet[0].position.x() << ','
+            << (plan.feet ? plan.feet->position(0, t).x() : 0.0);
+        log << '\n';
       }
       if ((k + 1) % ticksPerSecond == 0) {
         std::printf("t %.2f x %.3f z %.3f roll %.3f pitch %.3f mpc failures %ld (%s)\n", t,
@@ -304,13 +312,16 @@ TEST(LocomotionControllerWalk, StartsWalkingFromStance) {
   expectWalks(r, 0.5, 3.0);
 }
 
-// Same start on the flat ground given as a terrain model (segmented plane + SDF), as
-// `pmpc scenario flat --perfect-terrain` does. DISABLED: still falls (tilt) at 3.38 s, 2.4 s
-// after the direct stance -> 0.5 m/s start, although the foot contact offset is fixed
-// (references.foot_contact_offset) and the SDF collision term is off (config/locomotion.yaml);
-// `pmpc scenario flat --perfect-terrain`, which trots in place for 1 s first, passes. Remaining
-// difference to the blind start that passes: foothold half-spaces (6.21) and the torso layer.
-TEST(LocomotionControllerWalk, DISABLED_StartsWalkingOnATerrainModel) {
+// Same start on the flat ground given as a terrain model (segmented plane + foothold half-spaces
+// (6.21) + torso layer + SDF with the collision term (6.23) as configured), as `pmpc scenario flat
+// --perfect-terrain` does. It fell (tilt) at 3.38 s until 2dd56f8: the gait schedule read the
+// first mode before an event that it dropped as passed (accumulated 400 Hz clock), so one update
+// planned an extra half cycle of stance, the next flipped back and the SQP diverged (negative
+// force references, then the fall). The blind start had the same divergence from 3.83 s, just
+// after its 3 s of walking. Foothold rows and torso layer were not the cause (bisected before
+// the fix: without regions the force references went negative at 3.47 s, without the torso
+// layer it fell at 3.22 s); neither was the collision term (4 s walks with and without it).
+TEST(LocomotionControllerWalk, StartsWalkingOnATerrainModel) {
   const WalkResult r = walk({{1.0, "stance", 0.0}, {3.0, "trot", 0.5}}, logPath("terrain"), "hard",
                             StateSource::kGroundTruth, true);
   printResult("terrain", r);
