@@ -29,7 +29,8 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// The run starts at cell 0 of (h, f) and extends over the following cells on the same side of
 /// `layerZ` (above it for kInside, below it otherwise), at most `available` cells; its length m
 /// is returned. `leftAnchor`: cell -1 is a zero-cost neighbour; the right anchor is cell m if
-/// m < available. The result overwrites f[0, m).
+/// m < available. out[p * outStride] receives the result of cell p (out may be f, stride 1: each
+/// f[p] is last read before out[p] is written).
 ///
 /// For q < p the cost is the parabola centred at q evaluated at p - 1/2, for q > p evaluated at
 /// p + 1/2; evaluating the lower envelope E of ALL parabolas at p -/+ 1/2 only over-estimates the
@@ -38,7 +39,8 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// centre p + 1), which keeps c^2 small and exact. `halfInverse[d]` = 1 / (2 d) replaces the
 /// division. f must be finite.
 template <bool kInside>
-int transformRun(const double* h, double layerZ, double* f, int available, bool leftAnchor,
+int transformRun(const double* h, double layerZ, const double* f, double* out,
+                 std::ptrdiff_t outStride, int available, bool leftAnchor,
                  const double* halfInverse, SdfLayerScratch& s) {
   std::ptrdiff_t* v = s.index.data();
   double* z = s.bound.data();
@@ -126,25 +128,26 @@ int transformRun(const double* h, double layerZ, double* f, int available, bool 
     }
     d = x - centre;
     const double current = centreCost + d * d;
-    f[p] = std::min({f[p], previous, current});
+    out[p * outStride] = std::min({f[p], previous, current});
     previous = current;
   }
   return static_cast<int>(m);
 }
 
-/// Transforms one line (n cells, heights h, costs f = ((z - h) / r)^2, in place) of a z-layer:
-/// every maximal run of cells below z (distance to the solid) or above z (distance to free space)
-/// with its anchors. Cells with h == z are on the surface: 0 for both parts.
-void transformLine(const double* h, double layerZ, double* f, int n, const double* halfInverse,
-                   SdfLayerScratch& s) {
+/// Transforms one line of a z-layer (n cells, heights h, costs f = ((z - h) / r)^2, results to
+/// out[p * outStride]): every maximal run of cells below z (distance to the solid) or above z
+/// (distance to free space) with its anchors. Cells with h == z are on the surface: 0 for both.
+void transformLine(const double* h, double layerZ, const double* f, double* out,
+                   std::ptrdiff_t outStride, int n, const double* halfInverse, SdfLayerScratch& s) {
   int p = 0;
   while (p < n) {
+    double* outP = out + p * outStride;
     if (h[p] > layerZ) {
-      p += transformRun<true>(h + p, layerZ, f + p, n - p, p > 0, halfInverse, s);
+      p += transformRun<true>(h + p, layerZ, f + p, outP, outStride, n - p, p > 0, halfInverse, s);
     } else if (h[p] < layerZ) {
-      p += transformRun<false>(h + p, layerZ, f + p, n - p, p > 0, halfInverse, s);
+      p += transformRun<false>(h + p, layerZ, f + p, outP, outStride, n - p, p > 0, halfInverse, s);
     } else {
-      f[p] = 0.0;
+      *outP = 0.0;
       ++p;
     }
   }
@@ -279,8 +282,8 @@ void SignedDistanceField::build(const GridGeometry& grid, const Layer& elevation
     scratch_.resize(static_cast<std::size_t>(threads));
   }
   for (SdfLayerScratch& s : scratch_) {
-    s.cost.resize(layerSize);
-    s.row.resize(static_cast<std::size_t>(sizeY));
+    s.rows.resize(layerSize);
+    s.row.resize(longest);
     s.index.resize(parabolas);
     s.bound.resize(parabolas + 1);
     s.offset.resize(parabolas);
@@ -323,32 +326,30 @@ void SignedDistanceField::buildLayer(int k, SdfLayerScratch& s) {
   const double inverseR2 = 1.0 / (r * r);
   const double z = origin_.z() + k * r;
   const double* halfInverse = halfInverse_.data();
-  double* lines = s.cost.data();
 
-  // Pass 1, along x on the contiguous lines of the transposed layout [j][i]: the costs (6.42) of
+  // Pass 1, along x on the contiguous lines of the transposed heights [j][i]: the costs (6.42) of
   // both parts are ((z - h) / r)^2, each on its own cells (below z: to the solid, above: to free
-  // space), so one transform per line serves both. Results overwrite the costs in place.
+  // space), so one transform per line serves both. Results go straight into the rows [i][j] of
+  // pass 2 (strided stores instead of a transpose).
+  double* rows = s.rows.data();
+  double* line = s.row.data();
   for (int j = 0; j < ny; ++j) {
-    double* line = lines + static_cast<std::size_t>(j) * nx;
     const double* hc = heightsTransposed_.data() + static_cast<std::size_t>(j) * nx;
     for (int i = 0; i < nx; ++i) {
       const double dz = z - hc[i];
       line[i] = dz * dz * inverseR2;
     }
-    transformLine(hc, z, line, nx, halfInverse, s);
+    transformLine(hc, z, line, rows + j, ny, nx, halfInverse, s);
   }
 
-  // Pass 2, along y on rows [i][j], fused with the final value: a voxel inside a column (z < h)
-  // takes minus its distance to free space, any other voxel its distance to the solid. Run by run
-  // the cells of a row are exactly those whose pass-1 result belongs to the same part.
+  // Pass 2, along y on rows [i][j] in place, then the final value: a voxel inside a column
+  // (z < h) takes minus its distance to free space, any other voxel its distance to the solid. Run
+  // by run the cells of a row are exactly those whose pass-1 result belongs to the same part.
   float* layer = values_.data() + static_cast<std::size_t>(nx) * ny * k;
-  double* row = s.row.data();
   for (int i = 0; i < nx; ++i) {
-    for (int j = 0; j < ny; ++j) {
-      row[j] = lines[static_cast<std::size_t>(j) * nx + i];
-    }
+    double* row = rows + static_cast<std::size_t>(i) * ny;
     const double* h = heights_.data() + static_cast<std::size_t>(i) * ny;
-    transformLine(h, z, row, ny, halfInverse, s);
+    transformLine(h, z, row, row, 1, ny, halfInverse, s);
     float* values = layer + static_cast<std::size_t>(i) * ny;
     // (-r) * d rounds to exactly minus r * d: inside voxels get minus their distance.
     for (int j = 0; j < ny; ++j) {

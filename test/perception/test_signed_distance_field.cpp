@@ -128,6 +128,43 @@ TEST(SignedDistanceField, PlateausAtLayerHeightsMatchBruteForce) {
   EXPECT_GT(c.negative, 0);
 }
 
+TEST(SignedDistanceField, OneCellWideBoxesMatchBruteForce) {
+  // Lines of one cell (no envelope beyond the cell itself) in either pass, and a single column.
+  std::mt19937 rng(31);
+  GridGeometry grid;
+  grid.resolution = 0.05;
+  grid.rows = grid.cols = 9;
+  const Layer h = randomHeights(grid.rows, grid.cols, rng);
+  const double x = grid.cellCenter(4, 4).x();
+  const double y = grid.cellCenter(4, 4).y();
+  const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes = {
+      {{x - 0.01, -1.0, -0.2}, {x + 0.01, 1.0, 0.7}},  // 1 x 9
+      {{-1.0, y - 0.01, -0.2}, {1.0, y + 0.01, 0.7}},  // 9 x 1
+      {{x - 0.01, y - 0.01, -0.2}, {x + 0.01, y + 0.01, 0.7}}};
+  for (const auto& [boxMin, boxMax] : boxes) {
+    SignedDistanceField sdf;
+    sdf.build(grid, h, boxMin, boxMax);
+    ASSERT_TRUE(sdf.sizeX() == 1 || sdf.sizeY() == 1);
+    for (int k = 0; k < sdf.sizeZ(); ++k) {
+      for (int i = 0; i < sdf.sizeX(); ++i) {
+        for (int j = 0; j < sdf.sizeY(); ++j) {
+          // Only the columns inside the box count (build's contract).
+          const int row0 = sdf.sizeX() == 1 ? 4 : 0;
+          const int col0 = sdf.sizeY() == 1 ? 4 : 0;
+          GridGeometry sub = grid;
+          sub.rows = sdf.sizeX();
+          sub.cols = sdf.sizeY();
+          sub.origin = grid.origin + grid.resolution * Eigen::Vector2d(row0, col0);
+          const Layer subHeights = h.block(row0, col0, sub.rows, sub.cols);
+          EXPECT_NEAR(sdf.voxelValue(i, j, k),
+                      bruteForceSignedDistance(sub, subHeights, sdf.voxelCenter(i, j, k)), 1e-6)
+              << sdf.sizeX() << " x " << sdf.sizeY() << " voxel " << i << " " << j << " " << k;
+        }
+      }
+    }
+  }
+}
+
 TEST(SignedDistanceField, SubBoxMatchesBruteForceOverTheCellsInTheBox) {
   std::mt19937 rng(7);
   GridGeometry grid;

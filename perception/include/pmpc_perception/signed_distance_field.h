@@ -14,8 +14,8 @@ namespace pmpc::perception {
 
 /// Work arrays of one worker of the SDF build (sized to the box on the first build).
 struct SdfLayerScratch {
-  std::vector<double> cost;  ///< layer costs [j][i] (squared, cell units), transformed along x
-  std::vector<double> row;   ///< one row [j] of `cost`, gathered for the y pass
+  std::vector<double> row;   ///< costs (6.42) of one pass-1 line [i] (squared, cell units)
+  std::vector<double> rows;  ///< pass-1 results [i][j], transformed along y in place
   /// Parabola centres of the 1D lower envelope (pointer-width: they index without sign extension).
   std::vector<std::ptrdiff_t> index;
   std::vector<double> bound;       ///< envelope breakpoints
