@@ -30,19 +30,19 @@ torque_limits:
   mu: 1.0
   delta: 1.0
 collision:
-  # (6.23), rows only when the terrain snapshot has an SDF. OFF by default: with the knee and
-  # swing-foot rows on, the closed-loop trot on a terrain model falls (pmpc scenario flat
-  # --distance 2: perception 4.6 s with mu 0.01; --perfect-terrain 3.7 s with mu 2.5, 4.2 s with
-  # 0.1, walks with 0.01; knee rows alone at mu 2.5: 4.5 s). Open issue (see the commit message).
-  enabled: false
+  # (6.23), rows only when the terrain snapshot has an SDF: knee spheres always, FOOT frames in
+  # swing. Session 2 turned it off because the closed-loop trot on a terrain model fell with it
+  # (3.7 s at mu 2.5); that fall was the gait-schedule bug fixed in 2dd56f8 (the trot fell
+  # without the term too). With the fix, DESIGN.md's mu/delta walk (test_locomotion_controller_walk
+  # StartsWalkingOnATerrainModel, pmpc scenario flat --perfect-terrain / --distance 2).
+  enabled: true
   knee_radius: 0.08          # [m]
   foot_radius: 0.0           # [m] point feet
-  mid_swing_margin: 0.04     # [m]
+  # [m] required of a swing foot at mid-swing; capped at half the swing reference's own
+  # clearance near lift-off and touch-down (collision_constraint.cpp)
+  mid_swing_margin: 0.04
   swing_feet: true           # foot rows while in swing (knees always)
-  # mu 0.01, not DESIGN.md's 2.5: with 2.5 (and still with 0.1) the closed-loop flat trot on a
-  # terrain model falls within 2-3 s of walking (SQP line-search failures, then diverging plans);
-  # 0.01 walks (pmpc scenario flat --perfect-terrain --distance 2).
-  mu: 0.01
+  mu: 2.5
   delta: 0.005
 
 swing_kp: 3.0                # [1/s] normal-direction swing velocity tracking (6.25 ff.)

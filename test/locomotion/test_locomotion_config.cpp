@@ -38,8 +38,9 @@ TEST(LocomotionConfig, ShippedFileHasTheDesignValues) {
   EXPECT_DOUBLE_EQ(s.frictionDelta, 5.0);
   EXPECT_DOUBLE_EQ(s.footholdMu, 0.1);
   EXPECT_DOUBLE_EQ(s.footholdDelta, 0.005);
-  // Collision mu: 0.01 instead of DESIGN.md's 2.5 (closed-loop finding, config/locomotion.yaml).
-  EXPECT_DOUBLE_EQ(s.collisionMu, 0.01);
+  // SDF collision term (6.23) on, with DESIGN.md's mu.
+  EXPECT_TRUE(s.collisions);
+  EXPECT_DOUBLE_EQ(s.collisionMu, 2.5);
   EXPECT_DOUBLE_EQ(s.collisionDelta, 0.005);
   EXPECT_DOUBLE_EQ(s.jointMu, 0.1);
   EXPECT_DOUBLE_EQ(s.jointDelta, 0.01);
