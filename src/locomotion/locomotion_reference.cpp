@@ -59,6 +59,15 @@ Eigen::Vector3d legInverseKinematics(const LocomotionModel& robot, int leg,
   q.segment<3>(6 + 3 * leg) = initial;
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, m.nv());
   const int frame = robot.footFrames[static_cast<std::size_t>(leg)];
+  // The knee keeps the side of the nominal stance (front knees back, hind knees forward): a
+  // target out of reach (a swing apex close to the hip over a box, a foothold far below it)
+  // folds or stretches the leg to a singularity, where undamped steps flipped the knee or
+  // wound the unbounded HFE/KFE by radians between two reference samples (joint references
+  // jumping at up to 1200 rad/s on the 35 cm box, the tracking and terminal costs exploding).
+  const int knee = 6 + 3 * leg + 2;
+  const double kneeSide = robot.description.nominalJointAngles[3 * leg + 2] >= 0.0 ? 1.0 : -1.0;
+  constexpr double kMinKneeBend = 0.05;  // [rad] off the stretched singularity
+  constexpr double kMaxStep = 0.3;       // [rad] per Gauss-Newton step
   for (int it = 0; it < 12; ++it) {
     model::forwardKinematics(m, s.data, q);
     const Eigen::Vector3d error = footWorld - model::framePlacement(m, s.data, frame).translation;
@@ -66,8 +75,13 @@ Eigen::Vector3d legInverseKinematics(const LocomotionModel& robot, int leg,
       break;
     model::frameJacobian(m, s.data, frame, J);
     const Eigen::Matrix3d Jl = J.block<3, 3>(0, 6 + 3 * leg);
-    const Eigen::Matrix3d H = Jl.transpose() * Jl + 1e-4 * Eigen::Matrix3d::Identity();
-    q.segment<3>(6 + 3 * leg) += H.ldlt().solve(Jl.transpose() * error);
+    const Eigen::Matrix3d H = Jl.transpose() * Jl + 1e-3 * Eigen::Matrix3d::Identity();
+    Eigen::Vector3d step = H.ldlt().solve(Jl.transpose() * error);
+    const double largest = step.cwiseAbs().maxCoeff();
+    if (largest > kMaxStep)
+      step *= kMaxStep / largest;
+    q.segment<3>(6 + 3 * leg) += step;
+    q[knee] = kneeSide * std::clamp(kneeSide * q[knee], kMinKneeBend, 3.0);
   }
   return q.segment<3>(6 + 3 * leg);
 }
@@ -363,9 +377,10 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
       }
       if (terrain && !terrain->sdf.empty())
         p.liftoffClearance = terrain->sdf.value(p.liftoff);
-      p.swing =
-          SwingTrajectory(p.start, p.end, p.liftoff, p.touchdown, highest + settings_.swingHeight,
-                          settings_.liftoffSpeed, settings_.touchdownSpeed);
+      const double apex =
+          swingApexHeight(highest, p.liftoff.z(), p.touchdown.z(), settings_.swingHeight);
+      p.swing = SwingTrajectory(p.start, p.end, p.liftoff, p.touchdown, apex,
+                                settings_.liftoffSpeed, settings_.touchdownSpeed);
     }
   }
 

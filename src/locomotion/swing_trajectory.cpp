@@ -1,6 +1,7 @@
 #include "perceptive_mpc/locomotion/swing_trajectory.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace pmpc::locomotion {
 
@@ -31,27 +32,61 @@ double QuinticPolynomial::velocity(double t) const {
   return c[1] + t * (2 * c[2] + t * (3 * c[3] + t * (4 * c[4] + t * 5 * c[5])));
 }
 
+namespace {
+/// Apex fraction of the swing time: rise and descent in proportion to their lengths, kept
+/// inside [0.15, 0.85] so that neither quintic degenerates. Blended in between 5 and 10 cm of
+/// height difference: footholds at about one height (flat ground, stepping stones) keep the
+/// symmetric swing.
+double apexFraction(double rise, double descent) {
+  rise = std::max(rise, 0.0);
+  descent = std::max(descent, 0.0);
+  const double total = rise + descent;
+  if (total < 1e-6)
+    return 0.5;
+  const double blend = std::clamp((std::abs(rise - descent) - 0.05) / 0.05, 0.0, 1.0);
+  return 0.5 + blend * (std::clamp(rise / total, 0.15, 0.85) - 0.5);
+}
+}  // namespace
+
 SwingTrajectory::SwingTrajectory(double s, double e, const Eigen::Vector3d& liftoff,
                                  const Eigen::Vector3d& touchdown, double apexHeight,
                                  double liftoffSpeed, double touchdownSpeed)
     : start(s), end(e) {
   const double T = std::max(e - s, 1e-3);
-  x = QuinticPolynomial::fit(T, liftoff.x(), 0, 0, touchdown.x(), 0, 0);
-  y = QuinticPolynomial::fit(T, liftoff.y(), 0, 0, touchdown.y(), 0, 0);
-  zUp = QuinticPolynomial::fit(0.5 * T, liftoff.z(), liftoffSpeed, 0, apexHeight, 0, 0);
-  zDown = QuinticPolynomial::fit(0.5 * T, apexHeight, 0, 0, touchdown.z(), -touchdownSpeed, 0);
+  const double fraction = apexFraction(apexHeight - liftoff.z(), apexHeight - touchdown.z());
+  apexTime = fraction * T;
+  // Horizontal window: a late apex (step up) delays the horizontal start, an early one (step
+  // down) advances its end, by up to 40 % of the swing (0 for footholds at one height). The
+  // foot then crosses the edge close to the apex height (minimized peak vertical speed with
+  // the edge cleared, checked by brute force over the apex fraction and window for a 35 cm
+  // box and an 18.5 cm stair in a 0.35 s swing).
+  horizontalStart = std::min(0.4, 2.0 * std::max(fraction - 0.5, 0.0)) * T;
+  horizontalEnd = (1.0 - std::min(0.4, 2.0 * std::max(0.5 - fraction, 0.0))) * T;
+  const double horizontalDuration = horizontalEnd - horizontalStart;
+  x = QuinticPolynomial::fit(horizontalDuration, liftoff.x(), 0, 0, touchdown.x(), 0, 0);
+  y = QuinticPolynomial::fit(horizontalDuration, liftoff.y(), 0, 0, touchdown.y(), 0, 0);
+  zUp = QuinticPolynomial::fit(apexTime, liftoff.z(), liftoffSpeed, 0, apexHeight, 0, 0);
+  zDown = QuinticPolynomial::fit(T - apexTime, apexHeight, 0, 0, touchdown.z(), -touchdownSpeed, 0);
 }
 
 Eigen::Vector3d SwingTrajectory::position(double t) const {
-  const double tau = t - start, half = 0.5 * (end - start);
-  const double z = tau < half ? zUp.position(tau) : zDown.position(tau - half);
-  return {x.position(tau), y.position(tau), z};
+  const double tau = t - start, th = tau - horizontalStart;
+  const double z = tau < apexTime ? zUp.position(tau) : zDown.position(tau - apexTime);
+  return {x.position(th), y.position(th), z};
 }
 
 Eigen::Vector3d SwingTrajectory::velocity(double t) const {
-  const double tau = t - start, half = 0.5 * (end - start);
-  const double vz = tau < half ? zUp.velocity(tau) : zDown.velocity(tau - half);
-  return {x.velocity(tau), y.velocity(tau), vz};
+  const double tau = t - start, th = tau - horizontalStart;
+  const double vz = tau < apexTime ? zUp.velocity(tau) : zDown.velocity(tau - apexTime);
+  return {x.velocity(th), y.velocity(th), vz};
+}
+
+double swingApexHeight(double highestTerrain, double liftoffHeight, double touchdownHeight,
+                       double clearance, double minimumClearance) {
+  // Unchanged up to 5 cm of height difference (flat ground, stepping stones).
+  const double step = std::max(std::abs(touchdownHeight - liftoffHeight) - 0.05, 0.0);
+  const double reduced = std::max(std::min(clearance, minimumClearance), clearance - 0.5 * step);
+  return highestTerrain + reduced;
 }
 
 }  // namespace pmpc::locomotion

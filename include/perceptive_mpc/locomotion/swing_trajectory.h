@@ -17,8 +17,19 @@ struct QuinticPolynomial {
 /// Swing reference of section 6.4.5: horizontal motion by one quintic from lift-off to
 /// touch-down (rest to rest), vertical motion by two quintics lift-off -> apex -> touch-down with
 /// the lift-off velocity `liftoffSpeed` (up) and touch-down velocity `touchdownSpeed` (down).
+///
+/// Between footholds at one height the apex is at mid-swing and the horizontal quintic spans the
+/// whole swing. Between footholds at different heights (a box, stairs) the vertical travel is
+/// split unevenly: the apex moves towards the lower end so that rise and descent take time in
+/// proportion to their lengths (equal peak vertical speeds instead of, for a 35 cm step in a
+/// 0.35 s swing, 4.7 m/s on one side: far beyond the 7.5 rad/s joint limits), and the
+/// horizontal motion waits for the rise (step up) or ends before the descent (step down), so
+/// that the foot crosses the edge near the apex height and not through it.
 struct SwingTrajectory {
   double start = 0.0, end = 1.0;
+  double apexTime = 0.5;         ///< apex time after `start` [s]
+  double horizontalStart = 0.0;  ///< horizontal motion from start + this [s] ...
+  double horizontalEnd = 1.0;    ///< ... to start + this [s]
   QuinticPolynomial x, y, zUp, zDown;
 
   SwingTrajectory() = default;
@@ -28,5 +39,12 @@ struct SwingTrajectory {
   Eigen::Vector3d position(double t) const;
   Eigen::Vector3d velocity(double t) const;
 };
+
+/// Apex height of a swing whose path crosses terrain up to `highestTerrain` (the FOOT frame
+/// height there): `clearance` above it between footholds at about one height; over a step the
+/// clearance above the higher side shrinks with the step height to `minimumClearance` (a 35 cm
+/// box would otherwise need a 45 cm rise within one swing).
+double swingApexHeight(double highestTerrain, double liftoffHeight, double touchdownHeight,
+                       double clearance, double minimumClearance = 0.04);
 
 }  // namespace pmpc::locomotion
