@@ -16,7 +16,9 @@ namespace {
 using namespace pmpc::scenario;
 
 /// Runs a scenario with the MPC + WBC controller; the figures go to the test log either way.
-ScenarioResult walk(const std::string& name, std::uint64_t seed, double distance) {
+/// perfectTerrain: the terrain model from the scene's exact heights instead of perception.
+ScenarioResult walk(const std::string& name, std::uint64_t seed, double distance,
+                    bool perfectTerrain = false) {
   ScenarioOptions options;
   options.name = name;
   options.seed = seed;
@@ -27,10 +29,12 @@ ScenarioResult walk(const std::string& name, std::uint64_t seed, double distance
   spec.stopTime = 1.0;  // stand still for 1 s after the goal (2 s in `pmpc scenario`)
   LoopSettings settings;
   settings.progress = false;
+  settings.perfectTerrain = perfectTerrain;
   LocomotionControllerOptions controller;
   controller.threads = 1;
   const ScenarioResult result = runScenario(spec, controllerFactory("mpc", controller), settings);
-  std::cout << name << " seed " << seed << ": " << result.json.dump() << std::endl;
+  std::cout << name << " seed " << seed << (perfectTerrain ? " (perfect terrain)" : "") << ": "
+            << result.json.dump() << std::endl;
   return result;
 }
 
@@ -74,15 +78,26 @@ TEST(ScenarioWalking, FlatTrot) {
   expectPass(walk("flat", 0, 2.0));
 }
 
-// DISABLED: falls (base_height) at 1.04 s, before the forward command, while trotting in place
-// on the start stones (perception; 21 failed MPC updates, 23 stale-terrain fallbacks).
+// DISABLED: falls (base_height) at 7.55 s after 1.15 m, 3 missteps (perception, 2 m start
+// platform; was 1.04 s on the start platform). The right stone of the first row (x 1.07-1.27,
+// y -0.48..-0.28) is missing from the segmented regions: the right front foot has no stone on
+// its side and ends up on the left stone of that row (merged with the platform in the 4 cm map),
+// across the body. With --perfect-terrain this seed passes (2.09 m, 64 steps, 0 missteps).
 TEST(ScenarioWalking, DISABLED_SteppingStonesSeed1) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
   expectPass(walk("stepping_stones", 1, 2.0));  // stops with all feet on stones
 }
 
-// DISABLED: hind feet land off the steppable faces at 0.83-0.85 s (3 missteps) while trotting in
-// place, then falls (base_height) at 1.36 s (perception; 22 failed MPC updates).
+// The locomotion side alone: the terrain model from the scene's exact heights (the perception
+// pipeline's segmentation of it, no sensors), 2 m, stop with all feet on stones.
+TEST(ScenarioWalking, SteppingStonesSeed1PerfectTerrain) {
+  PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
+  expectPass(walk("stepping_stones", 1, 2.0, true));
+}
+
+// DISABLED: falls (base_height) at 8.59 s after 1.08 m, 3 missteps (perception, 2 m start
+// platform; was 1.36 s). --perfect-terrain: no fall, 2.05 m, 1 misstep (the front right foot
+// 9 mm past the edge of a stone that lies 2.7 cm from a 4 cm lower one: one region in the map).
 TEST(ScenarioWalking, DISABLED_SteppingStonesSeed2) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
   expectPass(walk("stepping_stones", 2, 2.0));
