@@ -82,7 +82,7 @@ TEST(ScenarioWalking, FlatTrot) {
 // platform; was 1.04 s on the start platform). The right stone of the first row (x 1.07-1.27,
 // y -0.48..-0.28) is missing from the segmented regions: the right front foot has no stone on
 // its side and ends up on the left stone of that row (merged with the platform in the 4 cm map),
-// across the body. With --perfect-terrain this seed passes (2.09 m, 64 steps, 0 missteps).
+// across the body. With perfect terrain this seed passes (SteppingStonesSeed1PerfectTerrain).
 TEST(ScenarioWalking, DISABLED_SteppingStonesSeed1) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
   expectPass(walk("stepping_stones", 1, 2.0));  // stops with all feet on stones
@@ -96,8 +96,9 @@ TEST(ScenarioWalking, SteppingStonesSeed1PerfectTerrain) {
 }
 
 // DISABLED: falls (base_height) at 8.59 s after 1.08 m, 3 missteps (perception, 2 m start
-// platform; was 1.36 s). --perfect-terrain: no fall, 2.05 m, 1 misstep (the front right foot
-// 9 mm past the edge of a stone that lies 2.7 cm from a 4 cm lower one: one region in the map).
+// platform; was 1.36 s). --perfect-terrain: reaches 2.06 m, then 4 missteps while stopping and a
+// fall at 12.6 s; one earlier misstep (7.9 s, front right foot just past a stone edge) where two
+// stones lie 2.7 cm apart at 4 cm different heights (one region in the 4 cm map).
 TEST(ScenarioWalking, DISABLED_SteppingStonesSeed2) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
   expectPass(walk("stepping_stones", 2, 2.0));
