@@ -13,6 +13,19 @@ int ld(const matrix_t& m) {
   return static_cast<int>(m.outerStride());
 }
 
+/// Asks for the next stage's matrices (about 60 kB at nx 48, nu 24) to be brought into L2 while
+/// this stage is factorized: the problem (4 MB at N 67) does not fit in L2, and the sweep would
+/// otherwise wait on memory at the first touch of every stage.
+void prefetchStage(const OcpQpStage& stage) {
+  for (const matrix_t* m : {&stage.A, &stage.B, &stage.Q, &stage.R, &stage.S}) {
+    const char* data = reinterpret_cast<const char*>(m->data());
+    const long bytes = static_cast<long>(m->size()) * static_cast<long>(sizeof(double));
+    for (long offset = 0; offset < bytes; offset += 64) {
+      __builtin_prefetch(data + offset, 0, 2);
+    }
+  }
+}
+
 /// In-place lower Cholesky of a square block; false if not (numerically) positive definite.
 template <typename Block>
 bool choleskyInPlace(Block&& block) {
@@ -39,7 +52,8 @@ bool semidefiniteFactor(const matrix_t& P, matrix_t& L) {
 void RiccatiSolver::resize(const OcpQpDims& dims) {
   dims_ = dims;
   const int N = dims.horizon();
-  H_.resize(N + 1);
+  ws_.clear();
+  hSlot_.resize(N + 1);
   P_.resize(N + 1);
   L_.resize(N + 1);
   sqrtValid_.assign(N + 1, 0);
@@ -54,7 +68,7 @@ void RiccatiSolver::resize(const OcpQpDims& dims) {
   for (int k = 0; k <= N; ++k) {
     const int nx = dims.nx[k];
     const int nu = dims.nu[k];
-    H_[k].setZero(nu + nx, nu + nx);
+    hSlot_[k] = ws_.add(nu + nx, nu + nx);
     P_[k].setZero(nx, nx);
     L_[k].setZero(nx, nx);
     K_[k].setZero(nu, nx);
@@ -63,11 +77,12 @@ void RiccatiSolver::resize(const OcpQpDims& dims) {
     maxNx = std::max(maxNx, nx);
     maxNxu = std::max(maxNxu, nu + nx);
   }
-  BAt_.setZero(maxNxu, maxNx);
-  if (!BAtStage_.empty()) {
+  batScratch_ = ws_.add(maxNxu, maxNx);
+  nScratch_ = ws_.add(maxNxu, maxNx);
+  if (!batSlot_.empty()) {
+    batSlot_.clear();
     enableDynamicsCache();
   }
-  N_.setZero(maxNxu, maxNx);
   PBA_.setZero(maxNx, maxNxu);
   HupdateTmp_.setZero(maxNxu, maxNxu);
   t_.setZero(maxNx);
@@ -93,32 +108,36 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
 
 void RiccatiSolver::enableDynamicsCache() {
   const int N = dims_.horizon();
-  BAtStage_.resize(N + 1);
+  if (static_cast<int>(batSlot_.size()) == N + 1) {
+    return;
+  }
+  batSlot_.assign(N + 1, -1);
   BAtValid_.assign(N + 1, 0);
   for (int k = 0; k < N; ++k) {
-    BAtStage_[k].setZero(dims_.nu[k] + dims_.nx[k], dims_.nx[k + 1]);
+    batSlot_[k] = ws_.add(dims_.nu[k] + dims_.nx[k], dims_.nx[k + 1]);
   }
   dynamicsUnchanged_ = false;
 }
 
 void RiccatiSolver::fillStageCost(const OcpQpStage& stage, int k) {
   // Lower triangle of the stage cost Hessian in the order [u; x].
-  matrix_t& H = H_[k];
+  MatrixMap H = stageHessian(k);
   const int nx = dims_.nx[k];
   const int nu = dims_.nu[k];
-  // Full block copies (contiguous, vectorized); the upper triangle is never read.
-  H.topLeftCorner(nu, nu) = stage.R;
+  // Full block copies on the native kernels; the upper triangle is never read.
+  const int ldH = static_cast<int>(H.outerStride());
+  kernels::copyMatrix(nu, nu, stage.R.data(), ld(stage.R), H.data(), ldH);
   if (nu > 0) {
-    kernels::transposeCopy(nu, nx, stage.S.data(), static_cast<int>(stage.S.outerStride()),
-                           H.data() + nu, static_cast<int>(H.outerStride()));
+    kernels::transposeCopy(nu, nx, stage.S.data(), ld(stage.S), H.data() + nu, ldH);
   }
-  H.bottomRightCorner(nx, nx) = stage.Q;
+  kernels::copyMatrix(nx, nx, stage.Q.data(), ld(stage.Q),
+                      H.data() + nu + static_cast<long>(nu) * ldH, ldH);
 }
 
 Eigen::Ref<const matrix_t> RiccatiSolver::lowerFactor(int k) const {
   if (factorInH_[k]) {
     const int nx = dims_.nx[k];
-    return H_[k].bottomRightCorner(nx, nx);
+    return stageHessian(k).bottomRightCorner(nx, nx);
   }
   return L_[k];
 }
@@ -129,7 +148,7 @@ bool RiccatiSolver::factorizeStageClassical(const OcpQp& qp, int k) {
   const int nu = dims_.nu[k];
   const int nxNext = dims_.nx[k + 1];
   const int nxu = nu + nx;
-  matrix_t& H = H_[k];
+  MatrixMap H = stageHessian(k);
   fillStageCost(stage, k);
   // H += [B A]' P [B A] with the explicit P_{k+1}.
   const matrix_t& Pnext = valueHessian(k + 1);
@@ -160,6 +179,11 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp, bool withVectors) {
   const int N = dims_.horizon();
   QpStatus status;
   std::fill(kValid_.begin(), kValid_.end(), 0);
+  if (!dynamicsUnchanged_) {
+    // New dynamics: no cached [B A]' is valid (a stage that takes the classical step below does
+    // not refresh its copy, which must then not be used later).
+    std::fill(BAtValid_.begin(), BAtValid_.end(), 0);
+  }
   if (withVectors) {
     p_[N] = qp.stages[N].q;
   }
@@ -175,36 +199,43 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp, bool withVectors) {
     const int nu = dims_.nu[k];
     const int nxNext = dims_.nx[k + 1];
     const int nxu = nu + nx;
-    matrix_t& H = H_[k];
+    MatrixMap H = stageHessian(k);
+    if (k > 0) {
+      prefetchStage(qp.stages[k - 1]);
+    }
     bool ok = false;
-    const matrix_t* haveBAt = nullptr;
+    const double* haveBAt = nullptr;
+    int haveBAtLd = 0;
     if (sqrtValid_[k + 1]) {
       // Square-root step: N = [B A]' L_{k+1}, H = cost + N N', one Cholesky of H gives
       // Lu, Lxu and L_k (the trailing block is chol(P_k)).
       // [B A]' per stage when cached (interior point: the dynamics do not change between its
       // iterations), else in one scratch.
-      matrix_t& BAtStore = BAtStage_.empty() ? BAt_ : BAtStage_[k];
+      const bool cached = !batSlot_.empty();
+      MatrixMap BAtStore = ws_[cached ? batSlot_[k] : batScratch_];
       auto BAt = BAtStore.topLeftCorner(nxu, nxNext);
       const int ldBAt = static_cast<int>(BAtStore.outerStride());
-      if (!(dynamicsUnchanged_ && !BAtStage_.empty() && BAtValid_[k])) {
+      if (!(dynamicsUnchanged_ && cached && BAtValid_[k])) {
         if (nu > 0) {
           kernels::transposeCopy(nxNext, nu, stage.B.data(),
                                  static_cast<int>(stage.B.outerStride()), BAt.data(), ldBAt);
         }
         kernels::transposeCopy(nxNext, nx, stage.A.data(), static_cast<int>(stage.A.outerStride()),
                                BAt.data() + nu, ldBAt);
-        if (!BAtStage_.empty()) {
+        if (cached) {
           BAtValid_[k] = 1;
         }
       }
-      haveBAt = &BAtStore;
-      auto Nm = N_.topLeftCorner(nxu, nxNext);
+      haveBAt = BAtStore.data();
+      haveBAtLd = ldBAt;
+      MatrixMap Nfull = ws_[nScratch_];
+      auto Nm = Nfull.topLeftCorner(nxu, nxNext);
       const Eigen::Ref<const matrix_t> Lnext = lowerFactor(k + 1);
       kernels::gemmNN(nxu, nxNext, nxNext, 1.0, BAt.data(), ldBAt, Lnext.data(),
                       static_cast<int>(Lnext.outerStride()), Nm.data(),
-                      static_cast<int>(N_.outerStride()), true, true);
+                      static_cast<int>(Nfull.outerStride()), true, true);
       fillStageCost(stage, k);
-      kernels::syrkLowerNT(nxu, nxNext, 1.0, Nm.data(), static_cast<int>(N_.outerStride()),
+      kernels::syrkLowerNT(nxu, nxNext, 1.0, Nm.data(), static_cast<int>(Nfull.outerStride()),
                            H.data(), static_cast<int>(H.outerStride()));
       // Input columns need strictly positive pivots (R + B'PB p.d.); the trailing state block is
       // chol(P_k), which may be only p.s.d. (zero columns).
@@ -230,13 +261,14 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp, bool withVectors) {
       return status;
     }
     if (withVectors) {
-      backwardVectorStep(stage, k, haveBAt);
+      backwardVectorStep(stage, k, haveBAt, haveBAtLd);
     }
   }
   return status;
 }
 
-void RiccatiSolver::backwardVectorStep(const OcpQpStage& stage, int k, const matrix_t* haveBAt) {
+void RiccatiSolver::backwardVectorStep(const OcpQpStage& stage, int k, const double* haveBAt,
+                                       int ldBAt) {
   // Matrix-vector work on raw storage with the native kernels (the vector sweeps are bound by
   // reading A, B and the factors; the kernels read each once at the host's vector width).
   const int nx = dims_.nx[k];
@@ -260,14 +292,14 @@ void RiccatiSolver::backwardVectorStep(const OcpQpStage& stage, int k, const mat
   gu_.segment(nu, nx) = stage.q;
   if (haveBAt) {
     // Still in cache from the factorization.
-    kernels::gemvN(nu + nx, nxNext, 1.0, haveBAt->data(), ld(*haveBAt), t, g, false);
+    kernels::gemvN(nu + nx, nxNext, 1.0, haveBAt, ldBAt, t, g, false);
   } else {
     kernels::gemvT(nxNext, nu, 1.0, stage.B.data(), ld(stage.B), t, g, false);
     kernels::gemvT(nxNext, nx, 1.0, stage.A.data(), ld(stage.A), t, g + nu, false);
   }
   // l = Lu^{-1} gu, p_k = gx - Lxu l, k_k = -Lu^{-T} l
-  const matrix_t& H = H_[k];
-  const int ldH = ld(H);
+  const MatrixMap H = stageHessian(k);
+  const int ldH = static_cast<int>(H.outerStride());
   double* l = l_.data();
   for (int i = 0; i < nu; ++i) {
     l[i] = g[i];
@@ -284,7 +316,7 @@ const matrix_t& RiccatiSolver::gain(int k) const {
     // K_k = -Lu^{-T} Lxu'
     const int nx = dims_.nx[k];
     const int nu = dims_.nu[k];
-    const matrix_t& H = H_[k];
+    const ConstMatrixMap H = stageHessian(k);
     K_[k].noalias() = -H.bottomLeftCorner(nx, nu).transpose();
     H.topLeftCorner(nu, nu).triangularView<Eigen::Lower>().transpose().solveInPlace(K_[k]);
     kValid_[k] = 1;
@@ -308,7 +340,12 @@ void RiccatiSolver::backSubstitute(const OcpQp& qp, OcpQpSolution& solution) {
   const int N = dims_.horizon();
   p_[N] = qp.stages[N].q;
   for (int k = N - 1; k >= 0; --k) {
-    backwardVectorStep(qp.stages[k], k, nullptr);
+    // [B A]' of the last factorization when the caller keeps it (interior point): one
+    // column-major product instead of two transposed ones on A and B.
+    const bool cached = !batSlot_.empty() && BAtValid_[k];
+    const double* BAt = cached ? ws_[batSlot_[k]].data() : nullptr;
+    const int ldBAt = cached ? static_cast<int>(ws_[batSlot_[k]].outerStride()) : 0;
+    backwardVectorStep(qp.stages[k], k, BAt, ldBAt);
   }
   forwardPass(qp, solution);
 }
@@ -322,8 +359,8 @@ void RiccatiSolver::forwardPass(const OcpQp& qp, OcpQpSolution& solution) {
     const int nu = dims_.nu[k];
     const int nx = dims_.nx[k];
     const int nxNext = dims_.nx[k + 1];
-    const matrix_t& H = H_[k];
-    const int ldH = ld(H);
+    const MatrixMap H = stageHessian(k);
+    const int ldH = static_cast<int>(H.outerStride());
     const double* x = solution.x[k].data();
     double* l = l_.data();
     kernels::gemvT(nx, nu, 1.0, H.data() + nu, ldH, x, l, true);

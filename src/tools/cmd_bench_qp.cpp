@@ -24,6 +24,8 @@ int runBenchQp(const std::vector<std::string>& args) {
   parser.addInt("neq", 0, "",
                 "random state-input equalities per stage, eliminated by projection (6.33)");
   parser.addInt("box", 0, "", "boxed inputs per stage (-0.5 <= u_i <= 0.5), interior point");
+  parser.addDouble("mu-tolerance", ocs2::InteriorPointSettings{}.muTolerance, "",
+                   "interior point: stop when s'z/m < this * max(1, |z|) (with --box)");
   parser.addInt("repeats", 200, "", "timed solves");
   parser.addInt("warmup", 20, "", "untimed solves before timing");
   parser.addInt("seed", 1, "", "random seed of the problem");
@@ -74,7 +76,12 @@ int runBenchQp(const std::vector<std::string>& args) {
   qp.resize(dims);
   qp.x0 = full.x0;
   ocs2::RiccatiSolver riccati(dims);
-  ocs2::InteriorPointSolver ipm(dims);
+  ocs2::InteriorPointSettings ipmSettings;
+  ipmSettings.muTolerance = parser.getDouble("mu-tolerance");
+  if (!(ipmSettings.muTolerance > 0.0)) {
+    throw pmpc::cli::UsageError("--mu-tolerance must be > 0");
+  }
+  ocs2::InteriorPointSolver ipm(dims, ipmSettings);
   ocs2::OcpQpSolution solution;
   solution.resize(dims);
   std::vector<ocs2::vector_t> fullInputs(N + 1);
@@ -134,6 +141,7 @@ int runBenchQp(const std::vector<std::string>& args) {
   result["nu"] = nu;
   result["neq"] = neq;
   result["box"] = box;
+  result["mu_tolerance"] = ipmSettings.muTolerance;
   result["solver"] = box > 0 ? "riccati_interior_point" : "riccati";
   pmpc::cli::printResult(result);
   return 0;

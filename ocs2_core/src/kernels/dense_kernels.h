@@ -48,7 +48,9 @@ void trmvLowerT(int n, const double* L, int ldl, const double* x, double* y, boo
 void trsvLowerN(int n, const double* L, int ldl, double* x);
 void trsvLowerT(int n, const double* L, int ldl, double* x);
 
-/// B(n x m) = A(m x n)', column-major (cache-blocked).
+/// B(n x m) = A(m x n)', column-major (8 x 8 tiles, transposed in registers with AVX-512).
 void transposeCopy(int m, int n, const double* A, int lda, double* B, int ldb);
+/// B(m x n) = A(m x n), column-major.
+void copyMatrix(int m, int n, const double* A, int lda, double* B, int ldb);
 
 }  // namespace ocs2::kernels

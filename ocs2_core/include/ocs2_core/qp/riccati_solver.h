@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "ocs2_core/core/aligned_workspace.h"
 #include "ocs2_core/qp/ocp_qp.h"
 
 namespace ocs2 {
@@ -62,8 +63,9 @@ class RiccatiSolver {
   bool factorizeStageClassical(const OcpQp& qp, int k);
   /// Matrix sweep; withVectors: also the vector sweep (p_k, k_k) stage by stage (solve()).
   QpStatus factorize(const OcpQp& qp, bool withVectors);
-  /// p_k and k_k from p_{k+1}; haveBAt: [B_k A_k]' if the square-root step just formed it.
-  void backwardVectorStep(const OcpQpStage& stage, int k, const matrix_t* haveBAt);
+  /// p_k and k_k from p_{k+1}; haveBAt: [B_k A_k]' (leading dimension ldBAt) if the square-root
+  /// step just formed it.
+  void backwardVectorStep(const OcpQpStage& stage, int k, const double* haveBAt, int ldBAt);
   /// x, u from x0 and the costates lambda_k = p_k + P_k x_k.
   void forwardPass(const OcpQp& qp, OcpQpSolution& solution);
   void costate(int k, const vector_t& x, vector_t& lambda) const;
@@ -71,7 +73,12 @@ class RiccatiSolver {
   /// Lower Cholesky factor of P_k: the trailing block of H_k's factor, or L_k.
   Eigen::Ref<const matrix_t> lowerFactor(int k) const;
 
-  std::vector<matrix_t> H_;          ///< per stage (nu+nx)^2: [R S';S Q] + ..., then its factor
+  /// Stage Hessians and the sweep's scratch in one cache-line aligned block (columns on cache
+  /// lines: the register-blocked kernels never split a load).
+  AlignedWorkspace ws_;
+  std::vector<int> hSlot_;  ///< per stage (nu+nx)^2: [R S';S Q] + ..., then its factor
+  MatrixMap stageHessian(int k) { return ws_[hSlot_[k]]; }
+  ConstMatrixMap stageHessian(int k) const { return ws_[hSlot_[k]]; }
   mutable std::vector<matrix_t> P_;  ///< value Hessians (full symmetric) where pExplicit_
   std::vector<matrix_t> L_;          ///< Cholesky factors of P (lower, zero upper) where sqrtValid_
   std::vector<char> sqrtValid_;
@@ -80,8 +87,9 @@ class RiccatiSolver {
   mutable matrix_t scratchL_;
   mutable std::vector<matrix_t> K_;
   std::vector<vector_t> kff_, p_;
-  matrix_t BAt_, N_, PBA_, HupdateTmp_;
-  std::vector<matrix_t> BAtStage_;  ///< per stage [B A]' (enableDynamicsCache)
+  int batScratch_ = -1, nScratch_ = -1;  ///< ws_ slots: [B A]' and [B A]' L_{k+1}
+  matrix_t PBA_, HupdateTmp_;
+  std::vector<int> batSlot_;  ///< per stage [B A]' (enableDynamicsCache), slots of ws_
   std::vector<char> BAtValid_;
   bool dynamicsUnchanged_ = false;
   mutable vector_t v_;
