@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "kernels/eigen_kernels.h"
+
 namespace ocs2 {
 
 IntegratorType integratorFromString(const std::string& name) {
@@ -75,10 +77,10 @@ void discreteFlow(const SystemDynamics& dynamics, IntegratorType integrator, con
   }
 }
 
-void discreteFlowLinearization(const SystemDynamics& dynamics, IntegratorType integrator,
-                               const StageInfo& info, scalar_t dt, const vector_t& x,
-                               const vector_t& u, DiscretizationWorkspace& ws,
-                               VectorFunctionLinearApproximation& out) {
+void discreteFlowLinearizationByStages(const SystemDynamics& dynamics, IntegratorType integrator,
+                                       const StageInfo& info, scalar_t dt, const vector_t& x,
+                                       const vector_t& u, DiscretizationWorkspace& ws,
+                                       VectorFunctionLinearApproximation& out) {
   const Tableau& tb = tableau(integrator);
   const int nx = static_cast<int>(x.size());
   const int nu = static_cast<int>(u.size());
@@ -118,6 +120,121 @@ void discreteFlowLinearization(const SystemDynamics& dynamics, IntegratorType in
     out.dfdx += w * ws.dkdx[i];
     out.dfdu += w * ws.dkdu[i];
   }
+}
+
+namespace {
+/// A += w F Xx and B += w F Xu. F's rows with few non-zeros are applied entry by entry, column by
+/// column (contiguous columns of Xx, Xu, A, B); the other rows are gathered into one compact
+/// matrix and multiplied on the native gemm. Zero rows cost nothing. Same sums as the dense
+/// product, without the terms that are exactly zero.
+void addRowSparseProduct(scalar_t w, const matrix_t& F, const matrix_t& Xx, const matrix_t& Xu,
+                         DiscretizationWorkspace& ws, matrix_t& A, matrix_t& B) {
+  const int rows = static_cast<int>(F.rows());
+  const int inner = static_cast<int>(F.cols());
+  ws.rowNonZeros.assign(static_cast<std::size_t>(rows), 0);
+  for (int j = 0; j < inner; ++j) {
+    for (int i = 0; i < rows; ++i) {
+      ws.rowNonZeros[static_cast<std::size_t>(i)] += F(i, j) != 0.0 ? 1 : 0;
+    }
+  }
+  ws.denseRows.clear();
+  for (int i = 0; i < rows; ++i) {
+    if (ws.rowNonZeros[static_cast<std::size_t>(i)] >
+        DiscretizationWorkspace::kSparseRowMaxNonZeros) {
+      ws.denseRows.push_back(i);
+    }
+  }
+  ws.sparseEntries.clear();
+  for (int j = 0; j < inner; ++j) {
+    for (int i = 0; i < rows; ++i) {
+      const int nonZeros = ws.rowNonZeros[static_cast<std::size_t>(i)];
+      if (F(i, j) != 0.0 && nonZeros <= DiscretizationWorkspace::kSparseRowMaxNonZeros) {
+        ws.sparseEntries.push_back({i, j, w * F(i, j)});
+      }
+    }
+  }
+  auto addSparse = [&ws](const matrix_t& X, matrix_t& out) {
+    for (int c = 0; c < X.cols(); ++c) {
+      const scalar_t* x = X.col(c).data();
+      scalar_t* o = out.col(c).data();
+      for (const auto& e : ws.sparseEntries) {
+        o[e.row] += e.value * x[e.col];
+      }
+    }
+  };
+  addSparse(Xx, A);
+  addSparse(Xu, B);
+  const int nd = static_cast<int>(ws.denseRows.size());
+  if (nd == 0) {
+    return;
+  }
+  if (ws.denseRowsOfF.rows() < rows || ws.denseRowsOfF.cols() != inner) {
+    ws.denseRowsOfF.resize(rows, inner);  // first use without DiscretizationWorkspace::resize
+  }
+  if (ws.denseProductX.rows() < rows || ws.denseProductX.cols() != Xx.cols()) {
+    ws.denseProductX.resize(rows, Xx.cols());
+  }
+  if (ws.denseProductU.rows() < rows || ws.denseProductU.cols() != Xu.cols()) {
+    ws.denseProductU.resize(rows, Xu.cols());
+  }
+  auto Fd = ws.denseRowsOfF.topRows(nd);
+  for (int j = 0; j < inner; ++j) {
+    for (int r = 0; r < nd; ++r) {
+      Fd(r, j) = F(ws.denseRows[static_cast<std::size_t>(r)], j);
+    }
+  }
+  auto scatter = [&ws, nd, w](const matrix_t& X, matrix_t& product, matrix_t& out) {
+    if (X.cols() == 0) {
+      return;
+    }
+    kernels::gemm(w, ws.denseRowsOfF.topRows(nd), X, product.topRows(nd), true);
+    for (int c = 0; c < X.cols(); ++c) {
+      for (int r = 0; r < nd; ++r) {
+        out(ws.denseRows[static_cast<std::size_t>(r)], c) += product(r, c);
+      }
+    }
+  };
+  scatter(Xx, ws.denseProductX, A);
+  scatter(Xu, ws.denseProductU, B);
+}
+
+/// Heun: k1 = f(x), k2 = f(x + dt k1), x+ = x + dt/2 (k1 + k2). With F_i, G_i the Jacobians
+/// of stage i: dk2/dx = F2 (I + dt F1), dk2/du = F2 dt G1 + G2, hence
+///   A = I + dt/2 (F1 + F2) + dt^2/2 F2 F1,   B = dt/2 (G1 + G2) + dt^2/2 F2 G1,
+/// whose only products are those of F2's rows.
+void heunLinearization(const SystemDynamics& dynamics, const StageInfo& info, scalar_t dt,
+                       const vector_t& x, const vector_t& u, DiscretizationWorkspace& ws,
+                       VectorFunctionLinearApproximation& out) {
+  dynamics.flowMapLinearization(info, x, u, ws.stage);
+  // Keep stage 1 by swapping buffers (no copies); the workspace is sized alike (resize()).
+  ws.k[0].swap(ws.stage.f);
+  ws.dkdx[0].swap(ws.stage.dfdx);
+  ws.dkdu[0].swap(ws.stage.dfdu);
+  const vector_t& k1 = ws.k[0];
+  const matrix_t& F1 = ws.dkdx[0];
+  const matrix_t& G1 = ws.dkdu[0];
+  ws.xStage = x + dt * k1;
+  StageInfo second = info;
+  second.time = info.time + dt;
+  dynamics.flowMapLinearization(second, ws.xStage, u, ws.stage);
+  const scalar_t half = 0.5 * dt;
+  out.f = x + half * (k1 + ws.stage.f);
+  out.dfdx = half * (F1 + ws.stage.dfdx);
+  out.dfdx.diagonal().array() += 1.0;
+  out.dfdu = half * (G1 + ws.stage.dfdu);
+  addRowSparseProduct(dt * half, ws.stage.dfdx, F1, G1, ws, out.dfdx, out.dfdu);
+}
+}  // namespace
+
+void discreteFlowLinearization(const SystemDynamics& dynamics, IntegratorType integrator,
+                               const StageInfo& info, scalar_t dt, const vector_t& x,
+                               const vector_t& u, DiscretizationWorkspace& ws,
+                               VectorFunctionLinearApproximation& out) {
+  if (integrator == IntegratorType::RK2) {
+    heunLinearization(dynamics, info, dt, x, u, ws, out);
+    return;
+  }
+  discreteFlowLinearizationByStages(dynamics, integrator, info, dt, x, u, ws, out);
 }
 
 }  // namespace ocs2

@@ -31,14 +31,24 @@ int countRows(const List& list, const StageInfo& info) {
   return rows;
 }
 
+/// 0 for finite entries, NaN as soon as one entry is Inf or NaN (v * 0 is NaN exactly for
+/// those, and a sum of zeros cannot overflow): one vectorized pass instead of Eigen's
+/// allFinite(), which evaluates (m - m) == (m - m) entry by entry (~100k instructions per node).
+template <typename Matrix>
+scalar_t nonFiniteMarker(const Matrix& m) {
+  return m.size() > 0 ? (m.array() * 0.0).sum() : 0.0;
+}
+
 bool allFinite(const NodeLqModel& node) {
-  return node.dynamics.f.allFinite() && node.dynamics.dfdx.allFinite() &&
-         node.dynamics.dfdu.allFinite() && std::isfinite(node.cost.f) &&
-         node.cost.dfdx.allFinite() && node.cost.dfdu.allFinite() && node.cost.dfdxx.allFinite() &&
-         node.cost.dfdux.allFinite() && node.cost.dfduu.allFinite() &&
-         node.equalities.f.allFinite() && node.equalities.dfdx.allFinite() &&
-         node.equalities.dfdu.allFinite() && node.inequalities.f.allFinite() &&
-         node.inequalities.dfdx.allFinite() && node.inequalities.dfdu.allFinite();
+  const scalar_t marker =
+      nonFiniteMarker(node.dynamics.f) + nonFiniteMarker(node.dynamics.dfdx) +
+      nonFiniteMarker(node.dynamics.dfdu) + node.cost.f * 0.0 + nonFiniteMarker(node.cost.dfdx) +
+      nonFiniteMarker(node.cost.dfdu) + nonFiniteMarker(node.cost.dfdxx) +
+      nonFiniteMarker(node.cost.dfdux) + nonFiniteMarker(node.cost.dfduu) +
+      nonFiniteMarker(node.equalities.f) + nonFiniteMarker(node.equalities.dfdx) +
+      nonFiniteMarker(node.equalities.dfdu) + nonFiniteMarker(node.inequalities.f) +
+      nonFiniteMarker(node.inequalities.dfdx) + nonFiniteMarker(node.inequalities.dfdu);
+  return marker == 0.0;
 }
 }  // namespace
 
@@ -526,33 +536,31 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
       trialDefect_ = x0 - xTrial_[0];
       return sumMerit(trialDefect_);
     };
+    // Nothing left that the merit can resolve: no violation to reduce (theta < theta_min) and a
+    // predicted cost change below the cost's round-off. Algorithm 4 would only compare round-off
+    // there and backtrack to alpha_min, one merit evaluation per halving (14 for 1e-4).
+    const bool belowRoundOff =
+        current.theta < settings_.lineSearch.thetaMin &&
+        std::abs(directional) <= settings_.costTolerance * (1.0 + std::abs(current.cost));
     LineSearchResult ls;
-    if (metrics.stepNorm < settings_.stepTolerance || kktSatisfied) {
-      // Converged (tiny step, or the iterate already satisfies the KKT conditions): take the
-      // full step without a line search (round-off could make it reject a ~0 step).
+    if (metrics.stepNorm < settings_.stepTolerance || kktSatisfied || belowRoundOff) {
+      // Converged (tiny step, KKT conditions satisfied, or a step the merit cannot judge): take
+      // the full step without a line search (round-off could make it reject a ~0 step).
       ls.accepted = true;
       ls.alpha = 1.0;
       ls.branch = StepBranch::CostOrConstraint;
       ls.merit = evaluate(1.0);
+      ls.evaluations = 1;
     } else {
       ls = filterLineSearch(settings_.lineSearch, current, directional, evaluate);
     }
     metrics.lineSearchMs = elapsedMs(start);
     result.timing.lineSearchMs += metrics.lineSearchMs;
+    metrics.lineSearchEvaluations = ls.evaluations;
     metrics.alpha = ls.accepted ? ls.alpha : 0.0;
     metrics.branch = ls.branch;
     result.metrics.push_back(metrics);
     result.iterations = iter + 1;
-    if (!ls.accepted && current.theta < settings_.lineSearch.thetaMin &&
-        std::abs(directional) <= settings_.costTolerance * (1.0 + std::abs(current.cost))) {
-      // No feasible descent left: the current iterate is the solution (round-off rejects steps).
-      result.status = SqpStatus::Converged;
-      result.success = true;
-      result.finalCost = current.cost;
-      result.finalTheta = current.theta;
-      result.timing.totalMs = elapsedMs(startTotal);
-      return;
-    }
     if (!ls.accepted) {
       result.success = false;
       result.status = SqpStatus::LineSearchRejected;
@@ -574,7 +582,8 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
         std::abs(ls.merit.cost - current.cost) <=
             settings_.costTolerance * (1.0 + std::abs(current.cost)) &&
         std::max(ls.merit.theta, current.theta) < settings_.lineSearch.thetaMin;
-    if (metrics.stepNorm < settings_.stepTolerance || smallCostChange || kktSatisfied) {
+    if (metrics.stepNorm < settings_.stepTolerance || smallCostChange || kktSatisfied ||
+        belowRoundOff) {
       result.status = SqpStatus::Converged;
       result.success = true;
       break;

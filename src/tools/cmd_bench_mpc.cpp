@@ -79,6 +79,13 @@ nlohmann::json termBreakdown(const LocomotionMpc& mpc, double dt) {
       ocs2::discreteFlowLinearization(*p.dynamics, ocs2::IntegratorType::RK2, info, dt, X, V, ws,
                                       lin);
       add("dynamics_rk2", lap());
+      // The same RK2 sensitivities by the generic dense stage recursion (before/after of the
+      // row-sparse Heun products), and one continuous linearization (RK2 evaluates two).
+      ocs2::discreteFlowLinearizationByStages(*p.dynamics, ocs2::IntegratorType::RK2, info, dt, X,
+                                              V, ws, lin);
+      add("dynamics_rk2_dense_stages", lap());
+      p.dynamics->flowMapLinearization(info, X, V, lin);
+      add("dynamics_flow_map_linearization", lap());
       for (std::size_t i = 0; i < p.stageCosts.size(); ++i) {
         p.stageCosts[i]->addQuadraticApproximation(info, X, V, cost);
         add(i < 2 ? stageNames[i] : "stage_cost_" + std::to_string(i), lap());
@@ -152,7 +159,7 @@ int runBenchMpc(const std::vector<std::string>& args) {
   X[4] = scene.start.y();
   X[5] += ground;
   const TwistCommand command{0.5, 0.0, 0.0};
-  std::vector<double> lq, qp, ls, total, cpu;
+  std::vector<double> lq, qp, ls, total, cpu, lsEvaluations;
   ocs2::MpcUpdate last;
   int failures = 0;
   const auto stats =
@@ -164,10 +171,11 @@ int runBenchMpc(const std::vector<std::string>& args) {
         lq.push_back(last.timing.lqMs);
         qp.push_back(last.timing.qpMs);
         ls.push_back(last.timing.lineSearchMs);
+        lsEvaluations.push_back(last.lastIteration.lineSearchEvaluations);
         total.push_back(last.timing.totalMs);
       });
   // The per-update vectors also saw the warm-up iterations: keep the timed ones only.
-  for (auto* v : {&lq, &qp, &ls, &total, &cpu})
+  for (auto* v : {&lq, &qp, &ls, &total, &cpu, &lsEvaluations})
     v->erase(v->begin(),
              v->begin() + std::min<std::ptrdiff_t>(parser.getInt("warmup"),
                                                    static_cast<std::ptrdiff_t>(v->size())));
@@ -184,6 +192,8 @@ int runBenchMpc(const std::vector<std::string>& args) {
   result["qp_median_ms"] = quantile(qp, 0.5);
   result["qp_p99_ms"] = quantile(qp, 0.99);
   result["linesearch_median_ms"] = quantile(ls, 0.5);
+  result["linesearch_evaluations_max"] =
+      *std::max_element(lsEvaluations.begin(), lsEvaluations.end());
   result["terrain"] = terrainName;
   result["threads"] = threads;
   result["terminal_weight"] = mpc.problem().terminalWeightSource;

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "ocs2_core/cost/quadratic_cost.h"
+#include "ocs2_core/dynamics/discretization.h"
 #include "perceptive_mpc/locomotion/euler_rates.h"
 #include "perceptive_mpc/locomotion/locomotion_model.h"
 #include "perceptive_mpc/locomotion/switched_model_dynamics.h"
@@ -64,6 +65,20 @@ void finiteDifference(const ocs2::SystemDynamics& f, const Eigen::VectorXd& x,
 
 double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff());
+}
+
+/// The 48-state loopshaped switched model (inverse realization) with placeholder costs.
+std::shared_ptr<ocs2::OptimalControlProblem> shapedProblem() {
+  auto original = std::make_shared<ocs2::OptimalControlProblem>();
+  original->dynamics = std::make_shared<SwitchedModelDynamics>(
+      robot().torso, TorsoModelType::ConfigurationDependent);
+  original->stageCosts.push_back(std::make_shared<ocs2::QuadraticStageCost>(
+      Eigen::MatrixXd::Identity(24, 24), Eigen::MatrixXd::Identity(24, 24)));
+  original->terminalCosts.push_back(
+      std::make_shared<ocs2::QuadraticTerminalCost>(Eigen::MatrixXd::Identity(24, 24)));
+  return ocs2::makeLoopshapingProblem(original, locomotionShapingFilters(),
+                                      ocs2::LoopshapingPattern::Inverse,
+                                      Eigen::MatrixXd::Identity(24, 24));
 }
 }  // namespace
 
@@ -152,15 +167,7 @@ TEST(Loopshaping, FilterConstantsOfTheThesisAndAugmentedJacobians) {
     EXPECT_NEAR(s.C[12 + i], 50.0 / 3.0, 1e-12);
     EXPECT_NEAR(s.D[12 + i], 1.0 / 3.0, 1e-15);
   }
-  auto original = std::make_shared<ocs2::OptimalControlProblem>();
-  original->dynamics = std::make_shared<SwitchedModelDynamics>(
-      robot().torso, TorsoModelType::ConfigurationDependent);
-  original->stageCosts.push_back(std::make_shared<ocs2::QuadraticStageCost>(
-      Eigen::MatrixXd::Identity(24, 24), Eigen::MatrixXd::Identity(24, 24)));
-  original->terminalCosts.push_back(
-      std::make_shared<ocs2::QuadraticTerminalCost>(Eigen::MatrixXd::Identity(24, 24)));
-  const auto shaped = ocs2::makeLoopshapingProblem(
-      original, filters, ocs2::LoopshapingPattern::Inverse, Eigen::MatrixXd::Identity(24, 24));
+  const auto shaped = shapedProblem();
   ASSERT_EQ(shaped->stateDim(), 48);
   ASSERT_EQ(shaped->inputDim(), 24);
   Eigen::VectorXd X(48);
@@ -175,4 +182,44 @@ TEST(Loopshaping, FilterConstantsOfTheThesisAndAugmentedJacobians) {
   // (6.11): q_j_dot = C_j s_j + D_j nu_j, s_dot = nu.
   EXPECT_NEAR(lin.f[12], 50.0 / 3.0 * X[36] + V[12] / 3.0, 1e-9);
   EXPECT_NEAR(lin.f[24], V[0], 1e-12);
+}
+
+// The RK2 sensitivities of the 48-state model use the sparsity of its rows (filter rows
+// s' = nu, joint rows q' = C s + D nu): same A, B as the generic dense stage recursion and as
+// central differences of the discrete map.
+TEST(Loopshaping, StructuredRk2SensitivitiesMatchTheDenseRecursionAndFiniteDifferences) {
+  const auto shaped = shapedProblem();
+  for (unsigned seed : {3u, 11u}) {
+    Eigen::VectorXd X(48);
+    X << randomState(seed),
+        randomInput().cwiseQuotient(ocs2::realizeInverseShaping(locomotionShapingFilters()).C);
+    const Eigen::VectorXd V = Eigen::VectorXd::Random(24);
+    ocs2::StageInfo info;
+    info.time = 0.3;
+    const double dt = 0.015;
+    ocs2::DiscretizationWorkspace ws, wsRef;
+    ws.resize(48, 24);
+    ocs2::VectorFunctionLinearApproximation lin, ref;
+    ocs2::discreteFlowLinearization(*shaped->dynamics, ocs2::IntegratorType::RK2, info, dt, X, V,
+                                    ws, lin);
+    ocs2::discreteFlowLinearizationByStages(*shaped->dynamics, ocs2::IntegratorType::RK2, info, dt,
+                                            X, V, wsRef, ref);
+    EXPECT_LT((lin.f - ref.f).cwiseAbs().maxCoeff(), 1e-13 * (1.0 + ref.f.cwiseAbs().maxCoeff()));
+    EXPECT_LT(relativeError(lin.dfdx, ref.dfdx), 1e-14);
+    EXPECT_LT(relativeError(lin.dfdu, ref.dfdu), 1e-14);
+    // Central differences of the discrete map (x_{k+1} of discreteFlow).
+    const double h = 1e-6;
+    Eigen::MatrixXd A(48, 48), B(48, 24);
+    Eigen::VectorXd fp, fm;
+    for (int i = 0; i < 72; ++i) {
+      Eigen::VectorXd Xp = X, Xm = X, Vp = V, Vm = V;
+      (i < 48 ? Xp[i] : Vp[i - 48]) += h;
+      (i < 48 ? Xm[i] : Vm[i - 48]) -= h;
+      ocs2::discreteFlow(*shaped->dynamics, ocs2::IntegratorType::RK2, info, dt, Xp, Vp, ws, fp);
+      ocs2::discreteFlow(*shaped->dynamics, ocs2::IntegratorType::RK2, info, dt, Xm, Vm, ws, fm);
+      (i < 48 ? A.col(i) : B.col(i - 48)) = (fp - fm) / (2 * h);
+    }
+    EXPECT_LT(relativeError(lin.dfdx, A), 1e-7);
+    EXPECT_LT(relativeError(lin.dfdu, B), 1e-7);
+  }
 }

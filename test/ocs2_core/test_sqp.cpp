@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "kkt_reference.h"
 #include "ocs2_core/cost/quadratic_cost.h"
@@ -250,15 +251,23 @@ TEST(Sqp, FeedbackGainMatchesFiniteDifferenceOfFirstInput) {
 }
 
 namespace {
+/// Linear dynamics whose df/dx (or df/du) entry becomes `bad` after t = 0.5.
 class NanDynamics : public LinearDynamics {
  public:
-  NanDynamics() : LinearDynamics(matrix_t::Identity(1, 1), matrix_t::Identity(1, 1)) {}
+  explicit NanDynamics(scalar_t bad = std::nan(""), bool inInput = false)
+      : LinearDynamics(matrix_t::Identity(1, 1), matrix_t::Identity(1, 1)),
+        bad_(bad),
+        inInput_(inInput) {}
   void flowMapLinearization(const StageInfo& info, const vector_t& x, const vector_t& u,
                             VectorFunctionLinearApproximation& out) const override {
     LinearDynamics::flowMapLinearization(info, x, u, out);
     if (info.time > 0.5)
-      out.dfdx(0, 0) = std::nan("");
+      (inInput_ ? out.dfdu(0, 0) : out.dfdx(0, 0)) = bad_;
   }
+
+ private:
+  scalar_t bad_;
+  bool inInput_;
 };
 }  // namespace
 
@@ -348,4 +357,76 @@ TEST(Sqp, ThetaCountsHardInequalityViolation) {
   }
   EXPECT_NEAR(r.metrics.front().theta, std::sqrt(thetaSq), 1e-12);
   EXPECT_NEAR(r.metrics.front().primalResidual, 0.5, 1e-12);
+}
+
+// +-Inf in the LQ model is reported like NaN; a huge but finite entry is not.
+TEST(Sqp, InfinityInTheLqModelIsNonFiniteButHugeFiniteValuesAreNot) {
+  const scalar_t inf = std::numeric_limits<scalar_t>::infinity();
+  SqpSettings s;
+  s.dt = 0.1;
+  const TargetTrajectories none;
+  for (const auto& [bad, inInput] : {std::pair<scalar_t, bool>{inf, false}, {-inf, true}}) {
+    auto problem = std::make_shared<OptimalControlProblem>();
+    problem->dynamics = std::make_shared<NanDynamics>(bad, inInput);
+    problem->stageCosts.push_back(
+        std::make_shared<QuadraticStageCost>(matrix_t::Identity(1, 1), matrix_t::Identity(1, 1)));
+    SqpSolver solver(problem, s);
+    const SqpResult r = solver.solve(0.0, vector_t::Ones(1), 1.0, ModeSchedule(), none);
+    EXPECT_EQ(r.status, SqpStatus::NonFinite) << bad;
+  }
+  auto problem = std::make_shared<OptimalControlProblem>();
+  problem->dynamics = std::make_shared<NanDynamics>(1e300, true);
+  problem->stageCosts.push_back(
+      std::make_shared<QuadraticStageCost>(matrix_t::Identity(1, 1), matrix_t::Identity(1, 1)));
+  SqpSolver solver(problem, s);
+  EXPECT_NE(solver.solve(0.0, vector_t::Ones(1), 1.0, ModeSchedule(), none).status,
+            SqpStatus::NonFinite);
+}
+
+namespace {
+/// A constant running cost: shifts the merit, whose relative cost tolerance then ends the solve
+/// while the step is still ~1e-3, without changing the optimum.
+class ConstantStageCost : public StageCost {
+ public:
+  explicit ConstantStageCost(scalar_t c) : c_(c) {}
+  scalar_t value(const StageInfo&, const vector_t&, const vector_t&) const override { return c_; }
+  void addQuadraticApproximation(const StageInfo&, const vector_t&, const vector_t&,
+                                 ScalarFunctionQuadraticApproximation& acc) const override {
+    acc.f += c_;
+  }
+
+ private:
+  scalar_t c_;
+};
+}  // namespace
+
+// Near convergence the QP step changes the cost by less than its round-off while theta is below
+// theta_min: Algorithm 4 could only compare round-off, rejected every alpha down to alpha_min
+// (14 merit evaluations) and stopped on the rejection. Such a step is now taken without a search
+// (one evaluation). Step and KKT stops are disabled so that only this rule ends the iterations.
+TEST(Sqp, StepBelowTheCostRoundOffIsTakenWithoutLineSearch) {
+  const TextbookProblem tp = makeTextbookProblem("unicycle");
+  SqpSettings settings = settingsFor(tp, 300);
+  settings.stepTolerance = 0.0;
+  settings.primalTolerance = 0.0;
+  settings.dualTolerance = 0.0;
+  SqpSolver plain(tp.problem, settings);
+  ASSERT_TRUE(plain.solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets).success);
+  auto shifted = std::make_shared<OptimalControlProblem>(*tp.problem);
+  shifted->stageCosts.push_back(std::make_shared<ConstantStageCost>(1e4));
+  SqpSolver solver(shifted, settings);
+  const SqpResult r = solver.solve(tp.t0, tp.x0, tp.tf, tp.modeSchedule, tp.targets);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.status, SqpStatus::Converged);
+  ASSERT_GE(r.metrics.size(), 2u);
+  EXPECT_LT(r.iterations, 300);
+  const SqpIterationMetrics& last = r.metrics.back();
+  EXPECT_LT(last.theta, settings.lineSearch.thetaMin);
+  EXPECT_EQ(last.lineSearchEvaluations, 1);
+  EXPECT_EQ(last.alpha, 1.0);
+  for (const auto& m : r.metrics) {
+    EXPECT_GE(m.lineSearchEvaluations, 1);
+  }
+  // Same optimum as without the offset (to the accuracy where the offset hides the cost).
+  EXPECT_LT((solver.policy().states[5] - plain.policy().states[5]).norm(), 1e-3);
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "ocs2_core/core/approximation.h"
 #include "ocs2_core/dynamics/system_dynamics.h"
@@ -22,6 +23,18 @@ struct DiscretizationWorkspace {
   matrix_t dkdu[4];
   matrix_t dxStagedx;
   matrix_t dxStagedu;
+  /// Heun's sensitivity product F2 [F1 G1] split by the rows of F2 (see discretization.cpp):
+  /// rows with few non-zeros entry by entry, the others gathered into one dense product.
+  struct Entry {
+    int row, col;
+    scalar_t value;
+  };
+  std::vector<int> rowNonZeros;
+  std::vector<int> denseRows;
+  std::vector<Entry> sparseEntries;
+  matrix_t denseRowsOfF;  ///< the gathered dense rows (first denseRows.size() rows used)
+  matrix_t denseProductX;
+  matrix_t denseProductU;
 
   /// Sizes every member for (nx, nu) up front, so that neither discreteFlow nor
   /// discreteFlowLinearization allocates on its first call (e.g. by a thread-pool worker that
@@ -36,7 +49,17 @@ struct DiscretizationWorkspace {
     stage.setZero(nx, nx, nu);
     dxStagedx.setZero(nx, nx);
     dxStagedu.setZero(nx, nu);
+    rowNonZeros.reserve(static_cast<std::size_t>(nx));
+    denseRows.reserve(static_cast<std::size_t>(nx));
+    sparseEntries.reserve(static_cast<std::size_t>(nx) * kSparseRowMaxNonZeros);
+    denseRowsOfF.setZero(nx, nx);
+    denseProductX.setZero(nx, nx);
+    denseProductU.setZero(nx, nu);
   }
+  /// A row of the second Heun stage's df/dx with at most this many non-zeros is multiplied entry
+  /// by entry (loopshaping filter rows, kinematic rows x' = u); denser rows go through the
+  /// native gemm. Break-even: ~nx / (doubles per vector register) non-zeros.
+  static constexpr int kSparseRowMaxNonZeros = 6;
 };
 
 /// x_{k+1} = f^d(x_k, u_k) = x_k + integral_{t}^{t+dt} f(x(tau), u_k, tau) dtau   (6.26),
@@ -48,9 +71,20 @@ void discreteFlow(const SystemDynamics& dynamics, IntegratorType integrator, con
 /// Same map with its sensitivities: out.f = x_{k+1}, out.dfdx = A_k = dx_{k+1}/dx_k,
 /// out.dfdu = B_k = dx_{k+1}/du_k, obtained by differentiating every Runge-Kutta stage
 /// (exact derivatives of the discrete map, not of the continuous flow).
+/// RK2 (Heun) exploits the sparsity of the continuous Jacobians: of the only product
+/// F2 [F1 G1], just the dense rows of F2 cost a matrix product (for a loopshaped system the
+/// filter rows are diagonal or zero, and kinematic rows x' = u have one entry). The result equals
+/// discreteFlowLinearizationByStages up to rounding.
 void discreteFlowLinearization(const SystemDynamics& dynamics, IntegratorType integrator,
                                const StageInfo& info, scalar_t dt, const vector_t& x,
                                const vector_t& u, DiscretizationWorkspace& ws,
                                VectorFunctionLinearApproximation& out);
+
+/// The same derivatives by the generic stage recursion with dense sensitivity products
+/// (dx_i/dx, dx_i/du for every stage); discreteFlowLinearization uses it for RK4 and Euler.
+void discreteFlowLinearizationByStages(const SystemDynamics& dynamics, IntegratorType integrator,
+                                       const StageInfo& info, scalar_t dt, const vector_t& x,
+                                       const vector_t& u, DiscretizationWorkspace& ws,
+                                       VectorFunctionLinearApproximation& out);
 
 }  // namespace ocs2

@@ -57,6 +57,7 @@ struct SqpIterationMetrics {
   scalar_t alpha = 0.0;                   ///< accepted step size
   StepBranch branch = StepBranch::Rejected;
   int qpIterations = 0;
+  int lineSearchEvaluations = 0;  ///< merit evaluations of the step (1 without a line search)
   scalar_t lqMs = 0.0, qpMs = 0.0, lineSearchMs = 0.0;
 };
 
