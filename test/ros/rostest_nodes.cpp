@@ -278,8 +278,12 @@ TEST(ControllerNode, AnswersEveryTickAt400HzOfSimTime) {
         }
         lastCommand = std::max(lastCommand, stamp);
       });
-  ASSERT_TRUE(spinUntil([&] { return !observations.stamps.empty(); })) << "no joint_states";
-  const std::int64_t t0 = observations.stamps.front();
+  // Judged from the first stamp seen on BOTH topics: the test's joint_torques subscription may
+  // connect a few ticks after the controller's first answers (ROS drops messages published
+  // before a subscriber has connected), which says nothing about the controller.
+  ASSERT_TRUE(spinUntil([&] { return !observations.stamps.empty() && !commands.empty(); }))
+      << "no joint_states or no joint_torques";
+  const std::int64_t t0 = std::max(observations.stamps.front(), commands.begin()->first);
   const std::int64_t t1 = t0 + 400 * kTickNs;
   ASSERT_TRUE(spinUntil([&] { return lastCommand > t1 && observations.last() > t1; }))
       << "controller stalled at " << lastCommand * 1e-9 << " s of sim time";
