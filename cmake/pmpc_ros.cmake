@@ -91,9 +91,10 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/ros/flat_walk.test
                 DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
     # test/ros/stepping_stones_walk.test (lockstep, headless: >= 3 m without a fall in sim time)
-    # is DISABLED until LocomotionController walks the stepping stones with perception in the
-    # loop (LOOP-CTRL's walk test covers flat ground only; the headless lockstep demo run of
-    # 2026-12-15 09:24 UTC fell after 1.1 s of sim time, 0.54 m). Enable it with:
+    # is not registered until the closed loop with perception crosses the stones (issue 9:
+    # `pmpc scenario stepping_stones` falls at 1.0-3.9 m of the course for seeds 0-9, perfect
+    # terrain passes 2 m for seed 1; perception_node does not apply the start-up footprint fill
+    # yet, and the ROS scene keeps the generator's 1 m start platform). Enable it with:
     #   add_rostest(test/ros/stepping_stones_walk.test
     #               DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
   endif()

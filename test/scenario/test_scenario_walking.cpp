@@ -104,8 +104,9 @@ TEST(ScenarioWalking, DISABLED_SteppingStonesSeed2) {
   expectPass(walk("stepping_stones", 2, 2.0));
 }
 
-// DISABLED: falls (base_height) at 3.38 s stepping up onto the 35 cm box (0.47 m covered, knee
-// 22 mm into the box at 3.1 s; the SDF collision term is off by default, config/locomotion.yaml).
+// DISABLED: falls (base_height) at 3.94 s after 0.91 m, no knee penetration (SDF collision term
+// on; session 2: 3.38 s, knee 22 mm into the box): the right front foot lands on the box's front
+// face 2 cm below the top edge at 3.53 s (a misstep) on the step-up.
 TEST(ScenarioWalking, DISABLED_BoxUpAndDown) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
   expectPass(walk("box", 0, 0.0));
