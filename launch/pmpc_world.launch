@@ -12,6 +12,8 @@
   <arg name="duration" default="0" doc="stop the simulation after this many simulated seconds (0: never)"/>
   <arg name="gait" default="trot" doc="gait of the controller: stance | trot | pace | dynamic_walk | static_walk | flying_trot | gallop"/>
   <arg name="speed" default="0.5" doc="forward speed command [m/s] until a /cmd_vel arrives"/>
+  <arg name="stand_time" default="0" doc="controller: stand this long [s of sim time] before the gait starts (pmpc scenario: 0.5)"/>
+  <arg name="in_place_time" default="0" doc="controller: then the gait in place this long [s] before speed (pmpc scenario: 1.0)"/>
   <arg name="controller" default="false" doc="start controller_node (false: the robot stands on sim_node's fallback)"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/perceptive_mpc.rviz"/>
   <arg name="record" default="false" doc="rosbag record the run into $(arg bag)"/>
@@ -45,6 +47,7 @@
 
   <node pkg="perceptive_mpc" type="perception_node" name="perception" output="screen">
     <param name="perception_config" value="$(arg perception_config)"/>
+    <param name="robot_config" value="$(arg robot_config)"/>
   </node>
 
   <!-- MPC thread + 400 Hz execution (pmpc_control): torques on joint_torques, plan and markers
@@ -54,6 +57,8 @@
     <param name="mode" value="$(arg mode)"/>
     <param name="gait" value="$(arg gait)"/>
     <param name="speed" value="$(arg speed)"/>
+    <param name="stand_time" value="$(arg stand_time)"/>
+    <param name="in_place_time" value="$(arg in_place_time)"/>
     <param name="robot_config" value="$(arg robot_config)"/>
     <param name="locomotion_config" value="$(arg locomotion_config)"/>
     <param name="control_config" value="$(arg control_config)"/>

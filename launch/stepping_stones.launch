@@ -7,7 +7,12 @@
   <arg name="scenario" default="stepping_stones" doc="terrain of the sim: stepping_stones | stairs | gaps | box | obstacle_course | flat"/>
   <arg name="seed" default="0"/>
   <arg name="gait" default="trot" doc="stance | trot | pace | dynamic_walk | static_walk | flying_trot | gallop"/>
-  <arg name="speed" default="0.5" doc="forward speed [m/s] until a /cmd_vel arrives"/>
+  <!-- The start and speed of `pmpc scenario stepping_stones` (scenario_definition.cpp): 0.5 s
+       standing, 1 s trotting in place, then 0.25 m/s. The scene is the scenario's, too (sim_node
+       builds it with scenario::makeScenario: 2 m platforms). -->
+  <arg name="speed" default="0.25" doc="forward speed [m/s] until a /cmd_vel arrives"/>
+  <arg name="stand_time" default="0.5" doc="stand this long [s of sim time] before the gait starts"/>
+  <arg name="in_place_time" default="1.0" doc="then the gait in place this long [s] before speed"/>
   <arg name="controller" default="false" doc="true: controller_node walks the robot (false: it stands on sim_node's joint-PD fallback)"/>
   <arg name="rviz" default="false" doc="start rviz"/>
   <arg name="record" default="false" doc="rosbag record the run into the file of arg bag"/>
@@ -22,6 +27,8 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="gait" value="$(arg gait)"/>
     <arg name="speed" value="$(arg speed)"/>
+    <arg name="stand_time" value="$(arg stand_time)"/>
+    <arg name="in_place_time" value="$(arg in_place_time)"/>
     <arg name="controller" value="$(arg controller)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="record" value="$(arg record)"/>

@@ -19,7 +19,9 @@
 // ~mode realtime: the MPC runs in its own thread as fast as it can (at most every mpc_period of
 //   wall time); the tick never waits for it, late updates are counted (mpcDeadlineMisses).
 // Parameters from the config/*.yaml the CLI reads: robot_config, locomotion_config,
-// control_config, wbc_config; gait (initial gait, default trot), speed [m/s] (0.5), world_frame
+// control_config, wbc_config; gait (initial gait, default trot), speed [m/s] (0.5), stand_time and
+// in_place_time [s] (0: the start of `pmpc scenario` is stance, then the gait in place, then
+// speed), world_frame
 // (odom), summary_file (JSON written on shutdown, empty: none), marker_period [s] (0.05),
 // sdf_half_extent [m] (1.5), terrain_latency [s] (0.125), terrain_wait [s] (5),
 // wait_for_terrain (true in lockstep; false: take whatever terrain has arrived).
@@ -126,9 +128,13 @@ class ControllerNode {
     settings.robotYaml = stringParam(pnh, "robot_config", config::configPath("robot.yaml"));
     controller_ = std::make_unique<control::LocomotionController>(settings);
     gait_ = choiceParam(pnh, "gait", "trot", locomotion::gaitNames());
-    locomotion::TwistCommand command;
-    command.vx = doubleParam(pnh, "speed", 0.5, -2.0, 2.0);
-    controller_->setCommand(command);
+    startCommand_.vx = doubleParam(pnh, "speed", 0.5, -2.0, 2.0);
+    standTime_ = doubleParam(pnh, "stand_time", 0.0, 0.0, 1e3);
+    inPlaceTime_ = doubleParam(pnh, "in_place_time", 0.0, 0.0, 1e3);
+    if (standTime_ == 0.0 && inPlaceTime_ == 0.0) {
+      controller_->setCommand(startCommand_);
+      startPhase_ = StartPhase::kCommanded;
+    }
     jointNames_ = controller_->robot().description.jointNames;
     footNames_ = controller_->robot().description.footFrames;
 
@@ -177,7 +183,7 @@ class ControllerNode {
       }
     });
     ROS_INFO("controller_node: %s mode, gait '%s', %.2f m/s", mode_.c_str(), gait_.c_str(),
-             command.vx);
+             startCommand_.vx);
   }
 
   ~ControllerNode() {
@@ -275,6 +281,7 @@ class ControllerNode {
       started_ = true;
       firstTick_ = stamp;
     }
+    followStartSchedule((stamp - firstTick_).toSec());
     if (lockstep_ && controller_->mpcDue(m.time)) {
       if (waitForTerrain_) {
         applyLockstepTerrain(stamp);
@@ -400,7 +407,32 @@ class ControllerNode {
                                              worldFrame_, stamp));
   }
 
+  /// The start of `pmpc scenario` (ScenarioSpec::commandAt): ~stand_time [s] standing (gait
+  /// stance), then ~in_place_time [s] of the gait in place, then ~speed. A cmd_vel or gait
+  /// message ends the schedule.
+  void followStartSchedule(double elapsed) {
+    if (startPhase_ == StartPhase::kCommanded) {
+      return;
+    }
+    const StartPhase phase = elapsed < standTime_                  ? StartPhase::kStand
+                             : elapsed < standTime_ + inPlaceTime_ ? StartPhase::kInPlace
+                                                                   : StartPhase::kCommanded;
+    if (phase == startPhase_) {
+      return;
+    }
+    startPhase_ = phase;
+    controller_->setGait(phase == StartPhase::kStand ? "stance" : gait_);
+    controller_->setCommand(phase == StartPhase::kCommanded ? startCommand_
+                                                            : locomotion::TwistCommand{});
+    ROS_INFO("controller_node: %s at %.3f s",
+             phase == StartPhase::kStand     ? "standing"
+             : phase == StartPhase::kInPlace ? ("'" + gait_ + "' in place").c_str()
+                                             : "walking",
+             elapsed);
+  }
+
   void onTwist(const geometry_msgs::Twist::ConstPtr& twist) {
+    startPhase_ = StartPhase::kCommanded;
     locomotion::TwistCommand command;
     command.vx = twist->linear.x;
     command.vy = twist->linear.y;
@@ -412,6 +444,10 @@ class ControllerNode {
     try {
       controller_->setGait(gait->data);
       gait_ = gait->data;
+      if (startPhase_ != StartPhase::kCommanded) {
+        startPhase_ = StartPhase::kCommanded;
+        controller_->setCommand(startCommand_);
+      }
       ROS_INFO("controller_node: gait '%s'", gait_.c_str());
     } catch (const std::invalid_argument& error) {
       ROS_ERROR("controller_node: %s", error.what());
@@ -469,6 +505,11 @@ class ControllerNode {
   std::string worldFrame_;
   std::string summaryFile_;
   std::string gait_;
+  enum class StartPhase { kNone, kStand, kInPlace, kCommanded };
+  StartPhase startPhase_ = StartPhase::kNone;
+  locomotion::TwistCommand startCommand_;
+  double standTime_ = 0.0;
+  double inPlaceTime_ = 0.0;
   double markerPeriod_ = 0.05;
   double sdfHalfExtent_ = 1.5;
   double terrainLatency_ = 0.125;

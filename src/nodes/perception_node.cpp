@@ -12,6 +12,15 @@
 //   terrain/elevation    sensor_msgs/PointCloud2 (x, y, elevation, steppability) for rviz
 //   terrain/regions      visualization_msgs/MarkerArray (region boundaries, holes, shrunk rims)
 //
+// Start-up (as elevation mapping's initialization under the robot, and as `pmpc scenario`): once
+// the first scan is fused, the empty cells under and around the standing feet take the plane
+// through their soles (ros_layer::fillUnderFeet), the feet looked up in tf2
+// (robot_state_publisher's foot frames) at that scan's stamp. The front camera sees the ground only
+// from 0.86 m ahead of the base: without the fill, inpainting puts whatever borders the blind zone
+// under the robot (the floor 1 m below a stepping-stones platform). No foot frames in tf2
+// (~footprint_fill false, or no robot_state_publisher): the clouds wait until the queue overflows,
+// then the fill is skipped with a warning.
+//
 // Deterministic by construction (so that a replayed bag reproduces the terrain exactly): an
 // update is triggered by the first cloud of a newer scan stamp, once the fused data spans at
 // least one update period since the last update, and covers every cloud fused before it; it is
@@ -28,8 +37,10 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include "footprint_startup.h"
 #include "node_params.h"
 #include "perceptive_mpc/config/config_node.h"
+#include "perceptive_mpc/model/robot_description.h"
 #include "pmpc_perception/point_cloud_input.h"
 #include "pmpc_perception/terrain_model.h"
 #include "terrain_messages.h"
@@ -60,6 +71,13 @@ class PerceptionNode {
         robotFrame_(stringParam(pnh, "robot_frame", "base")),
         updatePeriod_(1.0 / doubleParam(pnh, "update_rate", 20.0, 0.1, 1000.0)),
         tfListener_(tfBuffer_) {
+    fillPending_ = boolParam(pnh, "footprint_fill", true);
+    fill_.footFrames = model::loadRobotDescription(
+                           stringParam(pnh, "robot_config", config::configPath("robot.yaml")))
+                           .footFrames;
+    fill_.margin = doubleParam(pnh, "footprint_margin", fill_.margin, 0.0, 10.0);
+    fill_.variance = doubleParam(pnh, "footprint_variance", fill_.variance, 1e-12, 1.0);
+    fill_.soleOffset = doubleParam(pnh, "foot_sole_offset", fill_.soleOffset, -1.0, 1.0);
     queueLimit_ = static_cast<std::size_t>(intParam(pnh, "cloud_queue_size", 1000, 1, 100000));
     terrainPub_ = nh.advertise<perceptive_mpc::SegmentedTerrain>("terrain", 10);
     elevationPub_ = nh.advertise<sensor_msgs::PointCloud2>("terrain/elevation", 2);
@@ -105,6 +123,11 @@ class PerceptionNode {
       if (!ready && pending_.size() <= queueLimit_) {
         return;  // wait for tf
       }
+      // The first cloud of the second scan: the first scan is complete, fill under its feet.
+      if (ready && fillPending_ && cloudCount_ > 0 && cloud->header.stamp > lastFused_ &&
+          !fillUnderStandingFeet() && pending_.size() <= queueLimit_) {
+        return;  // wait for the foot frames at the first scan's stamp
+      }
       pending_.pop_front();
       if (ready) {
         fuse(*cloud);
@@ -115,6 +138,30 @@ class PerceptionNode {
                           error.c_str());
       }
     }
+  }
+
+  /// The start-up fill at the stamp of the last fused scan; false while tf2 does not know the
+  /// feet there yet. Feet missed at that stamp (tf2 already past it): the next scan is used.
+  bool fillUnderStandingFeet() {
+    std::vector<Eigen::Vector3d> soles;
+    const FeetAtStamp feet = solesAtStamp(tfBuffer_, worldFrame_, fill_, lastFused_, &soles);
+    if (feet == FeetAtStamp::kWaiting) {
+      if (pending_.size() > queueLimit_) {
+        fillPending_ = false;
+        ROS_WARN(
+            "perception_node: no foot frames in tf2 at %.4f s: no start-up fill under the "
+            "feet",
+            lastFused_.toSec());
+      }
+      return false;
+    }
+    if (feet == FeetAtStamp::kReady) {
+      fillPending_ = false;
+      const int cells = fillUnderFeet(map_, soles, fill_);
+      ROS_INFO("perception_node: start-up fill of %d empty cells under the feet at %.4f s", cells,
+               lastFused_.toSec());
+    }
+    return true;
   }
 
   void fuse(const sensor_msgs::PointCloud2& cloud) {
@@ -167,6 +214,9 @@ class PerceptionNode {
   std::deque<sensor_msgs::PointCloud2::ConstPtr> pending_;
   std::size_t queueLimit_ = 1000;
   ros::Publisher terrainPub_, elevationPub_, regionPub_;
+
+  FootprintFillSettings fill_;
+  bool fillPending_ = true;
 
   ros::Time lastFused_;
   ros::Time lastUpdate_;

@@ -1,12 +1,15 @@
 // The ROS adapters (src/ros) without a master: command parsing, frame conventions, raw point
 // cloud layout and the terrain message round trip, checked against independent computations.
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
+#include <tf2/buffer_core.h>
 
+#include "footprint_startup.h"
 #include "perceptive_mpc/config/config_node.h"
 #include "perceptive_mpc/model/robot_description.h"
 #include "pmpc_perception/elevation_map.h"
@@ -256,6 +259,163 @@ TEST(RosAdapters, MalformedTerrainMessagesAreRejected) {
   EXPECT_NO_THROW(fromTerrainMessage(msg));
   msg.resolution = -1.0;
   EXPECT_THROW(fromTerrainMessage(msg), std::invalid_argument);
+}
+
+// ------------------------------------------------------------- start-up fill under the feet
+
+geometry_msgs::TransformStamped transformAt(const std::string& parent, const std::string& child,
+                                            double t, const Eigen::Isometry3d& pose) {
+  geometry_msgs::TransformStamped m;
+  m.header.frame_id = parent;
+  m.child_frame_id = child;
+  m.header.stamp = ros::Time(t);
+  m.transform.translation.x = pose.translation().x();
+  m.transform.translation.y = pose.translation().y();
+  m.transform.translation.z = pose.translation().z();
+  const Eigen::Quaterniond q(pose.linear());
+  m.transform.rotation.w = q.w();
+  m.transform.rotation.x = q.x();
+  m.transform.rotation.y = q.y();
+  m.transform.rotation.z = q.z();
+  return m;
+}
+
+const std::vector<std::string> kFeet = {"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"};
+
+/// Foot positions in the base frame (coplanar: z = -0.5).
+Eigen::Vector3d footInBase(std::size_t leg) {
+  return Eigen::Vector3d(leg < 2 ? 0.37 : -0.37, leg % 2 == 0 ? 0.2 : -0.2, -0.5);
+}
+
+/// The base in odom at time t: moving along x at 1 m/s from (1, 2, 0.55), yawed 0.3 rad and
+/// pitched 0.1 rad (the sole plane is tilted).
+Eigen::Isometry3d baseAt(double t) {
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation() = Eigen::Vector3d(1.0 + (t - 1.0), 2.0, 0.55);
+  base.linear() = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()))
+                      .toRotationMatrix();
+  return base;
+}
+
+/// odom -> base (the sim's tf) and base -> FOOT (robot_state_publisher's) at 1.0 and 1.1 s.
+void addStandingRobot(tf2::BufferCore& tf) {
+  for (const double t : {1.0, 1.1}) {
+    tf.setTransform(transformAt("odom", "base", t, baseAt(t)), "sim");
+    for (std::size_t leg = 0; leg < 4; ++leg) {
+      Eigen::Isometry3d foot = Eigen::Isometry3d::Identity();
+      foot.translation() = footInBase(leg);
+      tf.setTransform(transformAt("base", kFeet[leg], t, foot), "robot_state_publisher");
+    }
+  }
+}
+
+/// tf2 of a standing robot and the fill settings with its foot frames.
+struct StandingRobot {
+  tf2::BufferCore tf{ros::Duration(10.0)};
+  FootprintFillSettings settings;
+  StandingRobot() {
+    addStandingRobot(tf);
+    settings.footFrames = kFeet;
+  }
+};
+
+TEST(FootprintStartup, SolesAreTheFootFramesInTheWorldLoweredByTheSoleOffset) {
+  StandingRobot robot;
+  const tf2::BufferCore& tf = robot.tf;
+  FootprintFillSettings& settings = robot.settings;
+  settings.soleOffset = 0.0075;
+  std::vector<Eigen::Vector3d> soles;
+  ASSERT_EQ(solesAtStamp(tf, "odom", settings, ros::Time(1.05), &soles), FeetAtStamp::kReady);
+  ASSERT_EQ(soles.size(), 4U);
+  for (std::size_t leg = 0; leg < 4; ++leg) {
+    // Interpolated half way (the base moves 5 cm; the rotation is constant).
+    const Eigen::Vector3d expected =
+        baseAt(1.05) * footInBase(leg) - Eigen::Vector3d(0.0, 0.0, settings.soleOffset);
+    EXPECT_LT((soles[leg] - expected).norm(), 1e-9) << kFeet[leg];
+  }
+}
+
+TEST(FootprintStartup, FeetAreWaitedForUntilKnownAndMissedBeforeTheFirstSample) {
+  StandingRobot robot;
+  const tf2::BufferCore& tf = robot.tf;
+  FootprintFillSettings& settings = robot.settings;
+  std::vector<Eigen::Vector3d> soles;
+  // At the newest sample, or after it: tf2 holds nothing after the stamp yet.
+  EXPECT_EQ(solesAtStamp(tf, "odom", settings, ros::Time(1.1), &soles), FeetAtStamp::kWaiting);
+  EXPECT_EQ(solesAtStamp(tf, "odom", settings, ros::Time(1.3), &soles), FeetAtStamp::kWaiting);
+  // Before the first sample: the feet there will never be known.
+  EXPECT_EQ(solesAtStamp(tf, "odom", settings, ros::Time(0.9), &soles), FeetAtStamp::kMissed);
+  // No robot_state_publisher (unknown frames): waiting.
+  FootprintFillSettings unknown = settings;
+  unknown.footFrames[2] = "XX_FOOT";
+  EXPECT_EQ(solesAtStamp(tf, "odom", unknown, ros::Time(1.05), &soles), FeetAtStamp::kWaiting);
+  EXPECT_TRUE(soles.empty());
+  FootprintFillSettings two = settings;
+  two.footFrames.resize(2);
+  EXPECT_THROW(solesAtStamp(tf, "odom", two, ros::Time(1.05), &soles), std::invalid_argument);
+}
+
+TEST(FootprintStartup, EmptyCellsNearTheFeetTakeThePlaneThroughTheSoles) {
+  StandingRobot robot;
+  const tf2::BufferCore& tf = robot.tf;
+  FootprintFillSettings& settings = robot.settings;
+  std::vector<Eigen::Vector3d> soles;
+  ASSERT_EQ(solesAtStamp(tf, "odom", settings, ros::Time(1.05), &soles), FeetAtStamp::kReady);
+
+  perception::GridGeometry grid;
+  grid.resolution = 0.04;
+  grid.rows = 100;
+  grid.cols = 100;
+  grid.origin = Eigen::Vector2d(-0.95, 0.0);  // 4 x 4 m around the robot at (1.05, 2)
+  perception::ElevationMap map(grid);
+  // A measured cell under the robot's centre keeps its measurement.
+  const Eigen::Vector2d centre = baseAt(1.05).translation().head<2>();
+  const float measured = 0.123F;
+  const int centreRow = static_cast<int>(std::floor((centre.x() - grid.origin.x()) / 0.04));
+  const int centreCol = static_cast<int>(std::floor((centre.y() - grid.origin.y()) / 0.04));
+  map.height(centreRow, centreCol) = measured;
+  map.variance(centreRow, centreCol) = 1e-3F;
+  const int filled = fillUnderFeet(map, soles, settings);
+  EXPECT_GT(filled, 0);
+
+  // Independent reference: the plane through three soles (they are coplanar), by its normal.
+  const Eigen::Vector3d n = (soles[1] - soles[0]).cross(soles[2] - soles[0]);
+  const auto planeZ = [&](const Eigen::Vector2d& p) {
+    return soles[0].z() - (n.x() * (p.x() - soles[0].x()) + n.y() * (p.y() - soles[0].y())) / n.z();
+  };
+  // Distance of (x, y) from the feet's rectangle in the base's yawed frame (the pitch shortens
+  // and shifts it along the heading; y stays +-0.2).
+  const Eigen::Matrix2d yaw = Eigen::Rotation2Dd(0.3).toRotationMatrix();
+  double xMin = 1e9, xMax = -1e9;
+  for (const Eigen::Vector3d& sole : soles) {
+    const double x = (yaw.transpose() * (sole.head<2>() - centre)).x();
+    xMin = std::min(xMin, x);
+    xMax = std::max(xMax, x);
+  }
+  int checkedInside = 0, checkedOutside = 0;
+  for (int r = 0; r < grid.rows; ++r) {
+    for (int c = 0; c < grid.cols; ++c) {
+      const Eigen::Vector2d p = grid.cellCenter(r, c);
+      const Eigen::Vector2d local = yaw.transpose() * (p - centre);
+      const double dx = std::max({0.0, local.x() - xMax, xMin - local.x()});
+      const double dy = std::max(0.0, std::abs(local.y()) - 0.2);
+      const double outside = std::hypot(dx, dy);
+      if (r == centreRow && c == centreCol) {
+        EXPECT_EQ(map.height(r, c), measured);
+      } else if (outside < settings.margin - 0.03) {
+        ASSERT_TRUE(map.hasData(r, c)) << p.transpose();
+        EXPECT_NEAR(map.height(r, c), planeZ(p), 1e-5) << p.transpose();
+        EXPECT_FLOAT_EQ(map.variance(r, c), static_cast<float>(settings.variance));
+        ++checkedInside;
+      } else if (outside > settings.margin + 0.03) {
+        EXPECT_FALSE(map.hasData(r, c)) << p.transpose();
+        ++checkedOutside;
+      }
+    }
+  }
+  EXPECT_GT(checkedInside, 300);
+  EXPECT_GT(checkedOutside, 1000);
 }
 
 }  // namespace
