@@ -43,7 +43,10 @@ bench: build
 	  if $(PMPC) help bench $$b > /dev/null 2>&1; then $(PMPC) bench $$b; fi; \
 	done
 
-# Every closed-loop scenario (`pmpc scenario NAME`, issue 9) for a few seeds, as one table.
+# Every closed-loop scenario (`pmpc scenario NAME`, issue 9; the seeded terrains for each of
+# SCENARIO_SEEDS) and the flat scenario with every other gait (pace, dynamic_walk, static_walk,
+# flying_trot, gallop), as one table (pass/fell, distance, steps, missteps, MPC timing) headed by
+# the commit. Long (about 1.5 h on 2 loaded cores); JSON lines in scenarios.jsonl.
 SCENARIO_SEEDS ?= 0 1 2
 .PHONY: scenarios
 scenarios: build
