@@ -139,9 +139,10 @@ TEST(SimNode, LockstepPublishesEveryStreamAtItsRateInSimTime) {
   const std::size_t n = robot.jointNames.size();
   std::vector<std::string> reversedNames(robot.jointNames.rbegin(), robot.jointNames.rend());
 
-  ros::Publisher command = nh.advertise<sensor_msgs::JointState>("joint_torques", 100);
-  ASSERT_TRUE(spinUntil([&] { return command.getNumSubscribers() > 0; }))
-      << "sim_node never subscribed to joint_torques";
+  // Advertised only once every stream below is connected: the lockstep sim starts stepping when
+  // it sees this publisher, and ROS drops what is published before a subscriber has connected
+  // (on a loaded machine /tf connected 31 ticks late).
+  ros::Publisher command;
 
   StampLog joints, odom, imu, contacts, clock, tf;
   std::map<std::int64_t, std::multiset<std::string>> clouds;
@@ -207,6 +208,15 @@ TEST(SimNode, LockstepPublishesEveryStreamAtItsRateInSimTime) {
         clouds[ns(m->header.stamp)].insert(m->header.frame_id);
         pointsPerScan[ns(m->header.stamp)] += m->width * m->height;
       });
+
+  ASSERT_TRUE(spinUntil([&] {
+    return std::min({s1.getNumPublishers(), s2.getNumPublishers(), s3.getNumPublishers(),
+                     s4.getNumPublishers(), s5.getNumPublishers(), s6.getNumPublishers(),
+                     s7.getNumPublishers()}) > 0;
+  })) << "a sim_node stream never connected";
+  command = nh.advertise<sensor_msgs::JointState>("joint_torques", 100);
+  ASSERT_TRUE(spinUntil([&] { return command.getNumSubscribers() > 0; }))
+      << "sim_node never subscribed to joint_torques";
 
   // One simulated second past the first observation, seen on every stream (each topic arrives
   // in order, so a stamp past the window means the whole window has arrived).
