@@ -50,4 +50,21 @@ void DiagonalLeastSquaresCost::addQuadraticApproximation(
   acc.dfduu.noalias() += lin.dfdu.transpose() * WJu;
 }
 
+void DiagonalLeastSquaresCost::addLoopshapedQuadraticApproximation(
+    const ocs2::StageInfo& info, const ocs2::vector_t& x, const ocs2::vector_t& u,
+    const Eigen::VectorXd& C, const Eigen::VectorXd& D,
+    ocs2::ScalarFunctionQuadraticApproximation& acc) const {
+  if (x.size() + u.size() > SparseGaussNewtonModel::kMaxDim)
+    throw std::invalid_argument("DiagonalLeastSquaresCost: loopshaped model needs nx + nu <= 48");
+  thread_local ocs2::VectorFunctionLinearApproximation lin;
+  thread_local ocs2::vector_t weighted;
+  thread_local SparseGaussNewtonModel model;
+  residual_->residualLinearization(info, x, u, lin);
+  weighted = weights_.cwiseProduct(lin.f);
+  model.setZero(static_cast<int>(x.size()), static_cast<int>(u.size()));
+  model.f = 0.5 * lin.f.dot(weighted);
+  model.addRows(lin, weighted, weights_);
+  model.addToLoopshaped(C, D, acc);
+}
+
 }  // namespace pmpc::locomotion

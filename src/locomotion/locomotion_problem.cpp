@@ -7,6 +7,7 @@
 #include "perceptive_mpc/locomotion/joint_limit_barrier_cost.h"
 #include "perceptive_mpc/locomotion/locomotion_constraints.h"
 #include "perceptive_mpc/locomotion/loopshaped_barrier_cost.h"
+#include "perceptive_mpc/locomotion/loopshaped_stage_cost.h"
 #include "perceptive_mpc/locomotion/terminal_lqr.h"
 #include "perceptive_mpc/locomotion/torque_limit_constraint.h"
 
@@ -132,6 +133,13 @@ LocomotionProblem makeLocomotionProblem(std::shared_ptr<const LocomotionModel> r
       std::make_shared<ocs2::QuadraticTerminalCost>(Eigen::MatrixXd::Zero(24, 24)));
   p.shaped =
       ocs2::makeLoopshapingProblem(p.original, filters, ocs2::LoopshapingPattern::Inverse, p.Rnu);
+  // Tracking and joint limits: their models mapped entry by entry into (X, nu) instead of
+  // through ocs2's dense wrapper (loopshaped_stage_cost.h); same sums, same order.
+  for (std::size_t i = 0; i < p.original->stageCosts.size(); ++i) {
+    if (auto loopshapable =
+            std::dynamic_pointer_cast<const LoopshapableStageCost>(p.original->stageCosts[i]))
+      p.shaped->stageCosts[i] = std::make_shared<LoopshapedStageCost>(loopshapable, p.filter);
+  }
   // Same barrier model, built in the original variables where each row touches few entries
   // (loopshaped_barrier_cost.h); the augmented constraint stays for constraint()/minimumValue().
   for (std::size_t i = 0; i < p.shaped->softInequalities.size(); ++i) {

@@ -5,6 +5,7 @@
 
 #include "ocs2_core/constraint/relaxed_barrier.h"
 #include "perceptive_mpc/locomotion/instance_scratch.h"
+#include "perceptive_mpc/locomotion/loopshaped_stage_cost.h"
 #include "perceptive_mpc/locomotion/sparse_gauss_newton.h"
 
 namespace pmpc::locomotion {
@@ -15,15 +16,6 @@ struct BarrierScratch {
   ocs2::VectorFunctionLinearApproximation lin;
   SparseGaussNewtonModel model;
 };
-/// Original (x, u) of the augmented (X, nu): x = X.head(nx), u = C s + D nu.
-void originalVariables(const Eigen::VectorXd& C, const Eigen::VectorXd& D, const ocs2::vector_t& X,
-                       const ocs2::vector_t& nu, BarrierScratch& s) {
-  const Eigen::Index m = C.size();
-  if (nu.size() != m || X.size() <= m)
-    throw std::invalid_argument("LoopshapedBarrierCost: X must be [x; s] and nu of filter size");
-  s.x = X.head(X.size() - m);
-  s.u = C.cwiseProduct(X.tail(m)) + D.cwiseProduct(nu);
-}
 }  // namespace
 
 LoopshapedBarrierCost::LoopshapedBarrierCost(
@@ -44,7 +36,7 @@ LoopshapedBarrierCost::LoopshapedBarrierCost(
 double LoopshapedBarrierCost::value(const ocs2::StageInfo& info, const ocs2::vector_t& X,
                                     const ocs2::vector_t& nu) const {
   BarrierScratch& s = instanceScratch<BarrierScratch>(this, original_->numConstraints(info));
-  originalVariables(C_, D_, X, nu, s);
+  loopshapingOriginalVariables(C_, D_, X, nu, s.x, s.u);
   original_->value(info, s.x, s.u, s.h);
   double sum = 0.0;
   for (Eigen::Index i = 0; i < s.h.size(); ++i)
@@ -56,7 +48,7 @@ void LoopshapedBarrierCost::addQuadraticApproximation(
     const ocs2::StageInfo& info, const ocs2::vector_t& X, const ocs2::vector_t& nu,
     ocs2::ScalarFunctionQuadraticApproximation& acc) const {
   BarrierScratch& s = instanceScratch<BarrierScratch>(this, original_->numConstraints(info));
-  originalVariables(C_, D_, X, nu, s);
+  loopshapingOriginalVariables(C_, D_, X, nu, s.x, s.u);
   original_->linearization(info, s.x, s.u, s.lin);
   const Eigen::Index n = s.lin.f.size();
   if (n == 0)

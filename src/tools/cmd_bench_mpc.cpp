@@ -11,6 +11,7 @@
 #include "cli/command_registry.h"
 #include "cli/timing.h"
 #include "ocs2_core/dynamics/discretization.h"
+#include "ocs2_core/qp/node_lq_model.h"
 #include "perceptive_mpc/locomotion/foot_kinematics.h"
 #include "perceptive_mpc/locomotion/locomotion_config.h"
 #include "perceptive_mpc/locomotion/locomotion_problem.h"
@@ -46,6 +47,8 @@ nlohmann::json termBreakdown(const LocomotionMpc& mpc, double dt) {
   ocs2::ScalarFunctionQuadraticApproximation cost;
   ocs2::VectorFunctionLinearApproximation lin;
   ocs2::DiscretizationWorkspace ws;
+  ocs2::NodeLqModel node;  // the projection and QP-stage assembly of the node, as the SQP does
+  ocs2::OcpQpStage stage;
   std::vector<std::pair<std::string, double>> totals;
   auto add = [&totals](const std::string& name, double ms) {
     for (auto& [n, v] : totals) {
@@ -77,7 +80,7 @@ nlohmann::json termBreakdown(const LocomotionMpc& mpc, double dt) {
         return ms;
       };
       ocs2::discreteFlowLinearization(*p.dynamics, ocs2::IntegratorType::RK2, info, dt, X, V, ws,
-                                      lin);
+                                      node.dynamics);
       add("dynamics_rk2", lap());
       // The same RK2 sensitivities by the generic dense stage recursion (before/after of the
       // row-sparse Heun products), and one continuous linearization (RK2 evaluates two).
@@ -97,6 +100,16 @@ nlohmann::json termBreakdown(const LocomotionMpc& mpc, double dt) {
       for (const auto& c : p.equalityConstraints) {
         c->linearization(info, X, V, lin);
         add("contact_equalities", lap());
+      }
+      if (p.equalityConstraints.size() == 1 && lin.f.size() > 0) {
+        // (6.33)-(6.35): null-space projection of the equalities and the projected QP stage.
+        node.equalities = lin;
+        node.cost = cost;
+        lap();
+        ocs2::computeEqualityProjection(node.equalities, node.projectionWorkspace, node.projection);
+        add("equality_projection", lap());
+        ocs2::assembleQpStage(node, false, stage);
+        add("qp_stage_assembly", lap());
       }
       ++nodes;
     }

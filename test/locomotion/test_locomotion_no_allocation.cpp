@@ -155,7 +155,7 @@ TEST(LocomotionNoAllocation, SharedKinematicsPassIsExact) {
 }
 
 // The loopshaped barrier terms of the 48-state problem (LoopshapedBarrierCost) keep one scratch
-// per term and row count: once every mode was seen, no node allocates.
+// per term and row count: once every mode was seen, no node allocates. Same for its stage costs.
 TEST(LocomotionNoAllocation, LoopshapedBarrierTermsAllocateNothingOnceSized) {
   TrotSnapshot snapshot;
   const ocs2::Policy& policy = snapshot.mpc->policy();
@@ -170,6 +170,11 @@ TEST(LocomotionNoAllocation, LoopshapedBarrierTermsAllocateNothingOnceSized) {
       info.targets = &snapshot.mpc->lastTargets().targets;
       cost.setZero(48, 24);
       for (const auto& term : shaped.softInequalities) {
+        term->addQuadraticApproximation(info, policy.states[k], policy.inputs[k], cost);
+        sum += term->value(info, policy.states[k], policy.inputs[k]);
+      }
+      // Tracking and joint limits mapped straight into (X, nu) (LoopshapedStageCost).
+      for (const auto& term : shaped.stageCosts) {
         term->addQuadraticApproximation(info, policy.states[k], policy.inputs[k], cost);
         sum += term->value(info, policy.states[k], policy.inputs[k]);
       }

@@ -483,3 +483,65 @@ TEST(ReferenceGenerator, TouchdownsAreTheFootFrameAboveTheTerrainAndAtTheFallbac
     EXPECT_GE(touchdowns, 4);
   }
 }
+
+// Tracking and joint-limit costs mapped entry by entry into the loopshaped variables
+// (LoopshapedStageCost) against ocs2's generic LoopshapingStageCost around the same original
+// terms (dense 24 x 24 model, dense diagonal products): the same sums in the same order, so the
+// models agree to the last bit. Also the whole node model of every stage cost of the MPC problem.
+TEST(LoopshapedStageCost, MatchesOcs2sLoopshapingWrapperBitForBit) {
+  Fixture fx;
+  LocomotionSettings settings;
+  const LocomotionProblem p = makeLocomotionProblem(robot(), settings);
+  p.references->feet = fx.holder->feet;
+  const auto generic = ocs2::makeLoopshapingProblem(p.original, locomotionShapingFilters(),
+                                                    ocs2::LoopshapingPattern::Inverse, p.Rnu);
+  ASSERT_EQ(generic->stageCosts.size(), p.shaped->stageCosts.size());
+  const auto filter = ocs2::realizeInverseShaping(locomotionShapingFilters());
+  // Joint angles and velocities near / beyond their limits: both barrier branches.
+  const auto& m = *robot()->model;
+  Eigen::VectorXd x = fx.x;
+  x[S::kJoints + 1] = m.jointLimits[1].upper - 0.003;
+  Eigen::VectorXd u = fx.u;
+  u[S::kJointVelocities + 2] = -(m.jointLimits[2].velocity - 0.05);
+  Eigen::VectorXd X(48);
+  X << x, u.cwiseQuotient(filter.C) + 0.1 * Eigen::VectorXd::Random(24);
+  const Eigen::VectorXd V = Eigen::VectorXd::Random(24);
+  int specialised = 0;
+  for (double t : {0.1, 0.5}) {
+    ocs2::StageInfo info;
+    info.time = t;
+    info.mode = fx.modes.modeAt(t);
+    info.targets = &fx.targets;
+    ocs2::ScalarFunctionQuadraticApproximation sumA, sumB;
+    sumA.setZero(48, 24);
+    sumB.setZero(48, 24);
+    for (std::size_t i = 0; i < p.shaped->stageCosts.size(); ++i) {
+      SCOPED_TRACE("stage cost " + std::to_string(i));
+      const auto& mine = *p.shaped->stageCosts[i];
+      const auto& reference = *generic->stageCosts[i];
+      specialised += dynamic_cast<const LoopshapedStageCost*>(&mine) != nullptr ? 1 : 0;
+      ocs2::ScalarFunctionQuadraticApproximation qa, qb;
+      qa.setZero(48, 24);
+      qb.setZero(48, 24);
+      mine.addQuadraticApproximation(info, X, V, qa);
+      reference.addQuadraticApproximation(info, X, V, qb);
+      EXPECT_GT(qb.dfdxx.cwiseAbs().maxCoeff() + qb.dfduu.cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_EQ(mine.value(info, X, V), reference.value(info, X, V));
+      EXPECT_EQ(qa.f, qb.f);
+      EXPECT_EQ((qa.dfdx - qb.dfdx).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_EQ((qa.dfdu - qb.dfdu).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_EQ((qa.dfdxx - qb.dfdxx).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_EQ((qa.dfdux - qb.dfdux).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_EQ((qa.dfduu - qb.dfduu).cwiseAbs().maxCoeff(), 0.0);
+      // Accumulated into one node model, as the SQP does.
+      mine.addQuadraticApproximation(info, X, V, sumA);
+      reference.addQuadraticApproximation(info, X, V, sumB);
+    }
+    EXPECT_EQ(sumA.f, sumB.f);
+    EXPECT_EQ((sumA.dfdxx - sumB.dfdxx).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((sumA.dfdux - sumB.dfdux).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((sumA.dfduu - sumB.dfduu).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((sumA.dfdx - sumB.dfdx).cwiseAbs().maxCoeff(), 0.0);
+  }
+  EXPECT_EQ(specialised, 2 * 2);  // tracking and joint limits, at both times
+}

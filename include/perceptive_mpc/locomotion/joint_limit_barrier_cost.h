@@ -4,6 +4,7 @@
 
 #include "ocs2_core/cost/cost_terms.h"
 #include "perceptive_mpc/locomotion/locomotion_model.h"
+#include "perceptive_mpc/locomotion/loopshaped_stage_cost.h"
 
 namespace pmpc::locomotion {
 
@@ -12,7 +13,7 @@ namespace pmpc::locomotion {
 /// diagonal and is added entry by entry (the generic RelaxedBarrierCost spends ~30 us per node
 /// on dense 48-row products for it). Same value, gradient and Hessian as
 /// RelaxedBarrierCost(JointLimitConstraint) with one mu / delta.
-class JointLimitBarrierCost : public ocs2::StageCost {
+class JointLimitBarrierCost : public LoopshapableStageCost {
  public:
   JointLimitBarrierCost(const LocomotionModel& robot, double mu, double delta);
   double value(const ocs2::StageInfo& info, const ocs2::vector_t& x,
@@ -20,8 +21,17 @@ class JointLimitBarrierCost : public ocs2::StageCost {
   void addQuadraticApproximation(const ocs2::StageInfo& info, const ocs2::vector_t& x,
                                  const ocs2::vector_t& u,
                                  ocs2::ScalarFunctionQuadraticApproximation& acc) const override;
+  void addLoopshapedQuadraticApproximation(
+      const ocs2::StageInfo& info, const ocs2::vector_t& x, const ocs2::vector_t& u,
+      const Eigen::VectorXd& C, const Eigen::VectorXd& D,
+      ocs2::ScalarFunctionQuadraticApproximation& acc) const override;
 
  private:
+  /// Barrier value and the diagonal model of joint j's position and velocity rows.
+  struct JointRows {
+    double value, positionGradient, positionCurvature, velocityGradient, velocityCurvature;
+  };
+  JointRows jointRows(int j, const ocs2::vector_t& x, const ocs2::vector_t& u) const;
   Eigen::Matrix<double, 12, 1> lower_, upper_, velocity_;
   double mu_, delta_;
 };
