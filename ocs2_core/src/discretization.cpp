@@ -132,9 +132,11 @@ void addRowSparseProduct(scalar_t w, const matrix_t& F, const matrix_t& Xx, cons
   const int rows = static_cast<int>(F.rows());
   const int inner = static_cast<int>(F.cols());
   ws.rowNonZeros.assign(static_cast<std::size_t>(rows), 0);
+  int* count = ws.rowNonZeros.data();
   for (int j = 0; j < inner; ++j) {
+    const scalar_t* column = F.col(j).data();
     for (int i = 0; i < rows; ++i) {
-      ws.rowNonZeros[static_cast<std::size_t>(i)] += F(i, j) != 0.0 ? 1 : 0;
+      count[i] += column[i] != 0.0 ? 1 : 0;
     }
   }
   ws.denseRows.clear();
@@ -144,12 +146,20 @@ void addRowSparseProduct(scalar_t w, const matrix_t& F, const matrix_t& Xx, cons
       ws.denseRows.push_back(i);
     }
   }
+  // Only the sparse rows are scanned again (zero and dense rows are skipped, each row stops at
+  // its last non-zero). Row by row instead of column by column: the entries of one row keep
+  // their column order, so every output entry sums its terms in the same order as before.
   ws.sparseEntries.clear();
-  for (int j = 0; j < inner; ++j) {
-    for (int i = 0; i < rows; ++i) {
-      const int nonZeros = ws.rowNonZeros[static_cast<std::size_t>(i)];
-      if (F(i, j) != 0.0 && nonZeros <= DiscretizationWorkspace::kSparseRowMaxNonZeros) {
-        ws.sparseEntries.push_back({i, j, w * F(i, j)});
+  for (int i = 0; i < rows; ++i) {
+    const int nonZeros = count[i];
+    if (nonZeros == 0 || nonZeros > DiscretizationWorkspace::kSparseRowMaxNonZeros) {
+      continue;
+    }
+    for (int j = 0, found = 0; found < nonZeros; ++j) {
+      const scalar_t v = F(i, j);
+      if (v != 0.0) {
+        ws.sparseEntries.push_back({i, j, w * v});
+        ++found;
       }
     }
   }
