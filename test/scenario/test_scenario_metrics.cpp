@@ -241,6 +241,50 @@ TEST(StepTracker, DebouncedStepsAndMissteps) {
   EXPECT_EQ(tracker.missteps(), 2);
 }
 
+TEST(ScenarioDefinition, CourseHoldingSteersBackOntoTheStartLine) {
+  ScenarioOptions options;
+  options.name = "stepping_stones";
+  const ScenarioSpec stones = makeScenario(options);
+  ASSERT_TRUE(stones.holdCourse);
+  ScenarioCommand walking;
+  walking.gait = "trot";
+  walking.forwardSpeed = 0.25;
+  const Eigen::Vector2d onLine = stones.startXY + Eigen::Vector2d(1.0, 0.0);
+  // On the line, facing along it: nothing to correct.
+  ScenarioCommand c = stones.steered(walking, onLine, 0.0);
+  EXPECT_DOUBLE_EQ(c.yawRate, 0.0);
+  EXPECT_DOUBLE_EQ(c.lateralSpeed, 0.0);
+  EXPECT_DOUBLE_EQ(c.forwardSpeed, 0.25);
+  // 10 cm left of the line: 0.5/s x 0.1 m = 0.05 m/s to the right.
+  c = stones.steered(walking, onLine + Eigen::Vector2d(0.0, 0.1), 0.0);
+  EXPECT_NEAR(c.lateralSpeed, -0.05, 1e-12);
+  EXPECT_DOUBLE_EQ(c.yawRate, 0.0);
+  // 1 m right of it: the side step is capped at 0.08 m/s (to the left).
+  c = stones.steered(walking, onLine - Eigen::Vector2d(0.0, 1.0), 0.0);
+  EXPECT_NEAR(c.lateralSpeed, 0.08, 1e-12);
+  // Turned 0.1 rad to the left: turn back at 0.1 rad/s; 1 rad: capped at 0.2 rad/s. A heading
+  // of 2 pi + 0.1 is the same heading.
+  EXPECT_NEAR(stones.steered(walking, onLine, 0.1).yawRate, -0.1, 1e-12);
+  EXPECT_NEAR(stones.steered(walking, onLine, 2.0 * M_PI + 0.1).yawRate, -0.1, 1e-9);
+  EXPECT_NEAR(stones.steered(walking, onLine, -1.0).yawRate, 0.2, 1e-12);
+  // Turned by pi/2 to the left and left of the line: "to the right of the course" is the
+  // base's -x, the lateral correction goes into the forward speed.
+  c = stones.steered(walking, onLine + Eigen::Vector2d(0.0, 0.1), M_PI / 2);
+  EXPECT_NEAR(c.forwardSpeed, 0.25 - 0.05, 1e-12);
+  EXPECT_NEAR(c.lateralSpeed, 0.0, 1e-12);
+  // Standing, stepping in place and stopping (no forward speed): no steering on the spot.
+  ScenarioCommand inPlace = walking;
+  inPlace.forwardSpeed = 0.0;
+  c = stones.steered(inPlace, onLine + Eigen::Vector2d(0.0, 0.1), 0.1);
+  EXPECT_DOUBLE_EQ(c.yawRate, 0.0);
+  EXPECT_DOUBLE_EQ(c.lateralSpeed, 0.0);
+  // Scenarios without a course to hold (flat: the pushes' lateral drift is part of the test).
+  options.name = "flat";
+  const ScenarioSpec flat = makeScenario(options);
+  EXPECT_FALSE(flat.holdCourse);
+  EXPECT_DOUBLE_EQ(flat.steered(walking, Eigen::Vector2d(1.0, 0.3), 0.2).yawRate, 0.0);
+}
+
 TEST(ScenarioDefinition, DefaultsCommandsAndBadOptions) {
   ScenarioOptions options;
   options.name = "flat";

@@ -1,5 +1,6 @@
 #include "scenario/scenario_definition.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -84,6 +85,29 @@ ScenarioCommand ScenarioSpec::commandAt(double t, double goalReachedAt) const {
   return command;
 }
 
+ScenarioCommand ScenarioSpec::steered(const ScenarioCommand& command, const Eigen::Vector2d& baseXY,
+                                      double yaw) const {
+  if (!holdCourse || command.forwardSpeed == 0.0) {
+    return command;  // standing, stepping in place or stopping: no steering on the spot
+  }
+  // Gains of a critically damped line follower at walking pace: heading error back in ~1 s,
+  // lateral offset in ~2 s; limits well inside the trot's turning and side-stepping.
+  constexpr double kYawGain = 1.0;                                        // [1/s]
+  constexpr double kLateralGain = 0.5;                                    // [1/s]
+  constexpr double kMaxYawRate = 0.2;                                     // [rad/s]
+  constexpr double kMaxLateral = 0.08;                                    // [m/s]
+  const Eigen::Vector2d normal(-std::sin(startYaw), std::cos(startYaw));  // left of the course
+  const double offset = normal.dot(baseXY - startXY);
+  const double headingError = std::remainder(yaw - startYaw, 2.0 * M_PI);
+  ScenarioCommand out = command;
+  out.yawRate += std::clamp(-kYawGain * headingError, -kMaxYawRate, kMaxYawRate);
+  // Back towards the line, in the heading frame (the base faces the course within the error).
+  const double towardsLine = std::clamp(-kLateralGain * offset, -kMaxLateral, kMaxLateral);
+  out.lateralSpeed += std::cos(headingError) * towardsLine;
+  out.forwardSpeed += std::sin(headingError) * towardsLine;
+  return out;
+}
+
 Eigen::Vector3d ScenarioSpec::pushForceAt(double t) const {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();
   for (const Push& push : pushes) {
@@ -129,6 +153,7 @@ ScenarioSpec makeScenario(const ScenarioOptions& options) {
     stones.platformLength = kSteppingStonesPlatformLength;
     spec.scene = sim::makeSteppingStones(stones, options.seed);
     spec.groundPlaneSteppable = false;
+    spec.holdCourse = true;
     defaultSpeed = 0.25;
     defaultGoal = courseLength(spec.scene);
   } else if (name == "stairs" || name == "gaps" || name == "obstacle_course") {

@@ -70,10 +70,20 @@ struct ScenarioSpec {
   /// simulated mass (a payload on the base).
   double massError = 0.0;
   bool walking = true;  ///< false: scenario `stand` (joint PD, no command)
+  /// The operator steers along the course (the line through the start along the start heading)
+  /// while it commands a forward speed: the reference generator plans from the measured pose, so
+  /// heading and lateral drift are never undone by the controller itself (the thesis' operator
+  /// does that with the joystick). Stepping stones: without it the yaw wandered by up to
+  /// 0.3 rad and the base 0.3 m sideways over 20 s, until right feet took the left stones.
+  bool holdCourse = false;
 
   /// Operator command at simulated time t; `goalReachedAt` is the time the distance goal was
   /// reached (+infinity before).
   ScenarioCommand commandAt(double t, double goalReachedAt) const;
+  /// `command` with the course-holding yaw rate and lateral speed for the base at (x, y) with
+  /// heading `yaw` (world) added; unchanged unless holdCourse and a forward speed is commanded.
+  ScenarioCommand steered(const ScenarioCommand& command, const Eigen::Vector2d& baseXY,
+                          double yaw) const;
   /// Sum of the pushes active at t (world) [N].
   Eigen::Vector3d pushForceAt(double t) const;
 };

@@ -203,7 +203,8 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
   for (; tick < maxTicks; ++tick) {
     const double t = obs->time;
     // Operator command and disturbances of this tick.
-    const ScenarioCommand next = spec.commandAt(t, goalReachedAt);
+    const ScenarioCommand next = spec.steered(
+        spec.commandAt(t, goalReachedAt), obs->basePosition.head<2>(), yawOf(obs->baseRotation));
     if (next.gait != command.gait || next.forwardSpeed != command.forwardSpeed ||
         next.lateralSpeed != command.lateralSpeed || next.yawRate != command.yawRate) {
       command = next;
