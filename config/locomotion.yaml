@@ -74,3 +74,6 @@ references:
   # FOOT frame above the contact surface at contact [m]: ANYmal C URDF foot sphere r 0.03 m
   # centred 0.0225 m above the frame. Foothold / swing targets from the terrain are lifted by it.
   foot_contact_offset: 0.0075
+  # Hysteresis of the foothold choice [m^2, the unit of (6.13)]: a stance already placed keeps
+  # its region unless another scores better by this much (0: off).
+  foothold_switch_cost: 0.0

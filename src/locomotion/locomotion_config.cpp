@@ -88,6 +88,7 @@ LocomotionSettings loadLocomotionSettings(const std::string& filePath) {
     r.maxLegExtension = n.getDouble("max_leg_extension", {0.1, 1.5});
     r.velocityFeedbackGain = n.getDouble("velocity_feedback_gain", {0.0, 10.0});
     r.footContactOffset = n.getDouble("foot_contact_offset", {0.0, 0.1});
+    r.footholdSwitchCost = n.getDouble("foothold_switch_cost", {0.0, 1.0});
     n.finish();
   }
   root.finish();

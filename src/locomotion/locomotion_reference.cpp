@@ -106,6 +106,17 @@ namespace {
 /// Clearance of a standing foot inside its own foothold half-spaces [m]: above the foothold
 /// barrier's delta (config/locomotion.yaml: 0.005), so the barrier is in its log branch.
 constexpr double kStanceFootholdMargin = 0.01;
+/// A candidate foothold this far outside the previously chosen convex region (6.21) lies in
+/// another region [m] (the regions of stones are >= 2.7 cm apart).
+constexpr double kSameRegionTolerance = 0.02;
+
+/// The contact phase of `phases` that starts at `touchdown` (the same gait event), if any.
+const FootPhase* sameStance(const std::vector<FootPhase>& phases, double touchdown) {
+  for (const FootPhase& p : phases)
+    if (p.contact && std::abs(p.start - touchdown) < 1e-6)
+      return &p;
+  return nullptr;
+}
 
 struct BasePose {
   double x, y, yaw;
@@ -231,9 +242,10 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
         p.y + std::sin(p.yaw) * hip.x() + std::cos(p.yaw) * hip.y(),
         footholdHipHeight(nominalZ, x[S::kPosition + 2], settings_.nominalHeight));
   };
-  // Stance [touchdown, liftoff] of the foothold to choose.
+  // Stance [touchdown, liftoff] of the foothold to choose; `before`: the same stance as the
+  // previous update placed it (null: new in the horizon).
   auto project = [&](const Eigen::Vector3d& nominal, int leg, double touchdown, double liftoff,
-                     FootPhase& phase, Eigen::Vector3d& foothold) {
+                     FootPhase& phase, Eigen::Vector3d& foothold, const FootPhase* before) {
     foothold = nominal;
     phase.halfSpaceA.resize(0, 3);
     phase.halfSpaceB.resize(0);
@@ -251,12 +263,26 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
     const Eigen::Vector2d left(-std::sin(mid.yaw), std::cos(mid.yaw));
     const Eigen::Vector2d baseMid(mid.x, mid.y);
     const double wKin = settings_.kinematicWeight, maxExt = settings_.maxLegExtension;
+    // Hysteresis: a candidate outside the convex region chosen before (another stone; region
+    // indices change with every terrain update, the half-spaces stay comparable) pays the
+    // switch cost. Without it the choice flipped between two stones whenever the nominal
+    // foothold (base extrapolation, velocity feedback 6.12) wobbled around their midpoint: up to
+    // 30-40 cm jumps of the touch-down target right after lift-off.
+    const bool keep =
+        before != nullptr && before->halfSpaceB.size() > 0 && settings_.footholdSwitchCost > 0.0;
+    const Eigen::Matrix<double, Eigen::Dynamic, 3> keptA =
+        keep ? before->halfSpaceA : Eigen::Matrix<double, Eigen::Dynamic, 3>();
+    const Eigen::VectorXd keptB = keep ? before->halfSpaceB : Eigen::VectorXd();
+    const double switchCost = settings_.footholdSwitchCost;
     perception::FootholdPenalty penalty = [=](const Eigen::Vector3d& c) {
       const double extTouchdown = std::max((c - hipTouchdown).norm() - maxExt, 0.0);
       const double extLiftoff = std::max((c - hipLiftoff).norm() - maxExt, 0.0);
       const double crossing = std::max(-side * left.dot(c.head<2>() - baseMid), 0.0);
-      return wKin * 100.0 *
-             (extTouchdown * extTouchdown + extLiftoff * extLiftoff + crossing * crossing);
+      double cost = wKin * 100.0 *
+                    (extTouchdown * extTouchdown + extLiftoff * extLiftoff + crossing * crossing);
+      if (keep && (keptA * c + keptB).minCoeff() < -kSameRegionTolerance)
+        cost += switchCost;
+      return cost;
     };
     // The distance term of (6.13) from a nominal foothold no lower than the leg reaches: over a
     // gap the terrain under the hip is the floor (1 m below the stones), and the 3D distance from
@@ -309,7 +335,8 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
             phase.touchdownNormal = previous->touchdownNormal;
           } else {
             Eigen::Vector3d ignored;
-            project(feetNow[li], l, phase.start, std::min(phase.end, scheduleEnd), phase, ignored);
+            project(feetNow[li], l, phase.start, std::min(phase.end, scheduleEnd), phase, ignored,
+                    nullptr);
           }
           // The standing foot cannot move: half-spaces (6.21) it already violates (it landed
           // early or off the planned polygon) are moved out to contain it with a margin, or
@@ -340,7 +367,8 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
             phase.touchdownNormal = old.touchdownNormal;
           } else {
             project(nominal, l, phase.start, std::min(phase.end, scheduleEnd), phase,
-                    phase.touchdown);
+                    phase.touchdown,
+                    previous_ ? sameStance(previous_->legs[li], phase.start) : nullptr);
           }
         }
         phase.liftoff = phase.touchdown;

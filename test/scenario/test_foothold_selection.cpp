@@ -96,4 +96,94 @@ TEST(FootholdSelection, ALeftFootNeverTakesAStoneAcrossTheBody) {
   EXPECT_GT(foothold.y(), 0.0);
 }
 
+/// Two stones 20 cm long on the left front foot's row, one behind and one ahead of its nominal
+/// foothold, the hind feet on a platform: the robot stands at `baseX` (nominal joints, no
+/// twist) and trots in place from t = 0 (LF: stance 0-0.35 s, swing 0.35-0.7 s).
+class TwoStonesAhead : public ::testing::Test {
+ protected:
+  static constexpr double kTouchdown = 0.7;  ///< LF's first planned touch-down [s]
+  const Stone behind{0.07, 0.27, 0.06, 0.26, 0.0};
+  const Stone ahead{0.49, 0.69, 0.06, 0.26, 0.0};
+
+  TwoStonesAhead() {
+    const pmpc::perception::PerceptionParams params =
+        pmpc::perception::loadPerceptionParams(pmpc::config::configPath("perception.yaml"));
+    const auto height = [this](double x, double y) {
+      if (x >= -0.6 && x <= -0.2 && std::abs(y) <= 0.4)
+        return 0.0;
+      for (const Stone& s : {behind, ahead})
+        if (s.contains(Eigen::Vector3d(x, y, 0.0), 0.0))
+          return s.top;
+      return -1.0;
+    };
+    terrain_.setTerrain(terrainFromHeightField(height, Eigen::Vector4d(-1.0, -1.0, 1.5, 1.0),
+                                               params.resolution, params, 0.2));
+  }
+
+  /// LF's planned foothold of the stance that starts at kTouchdown, updating at t0.
+  Eigen::Vector3d touchdown(ReferenceGenerator& generator, double baseX, double t0) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(24);
+    x[S::kPosition] = baseX;
+    x[S::kPosition + 2] = robot()->description.nominalBaseHeight;
+    x.segment<12>(S::kJoints) = robot()->description.nominalJointAngles;
+    const ocs2::ModeSchedule modes = GaitSchedule(0.0, makeGait("trot")).modeSchedule(t0, t0 + 2.0);
+    const LocomotionTargets out =
+        generator.update(t0, t0 + 1.0, x, TwistCommand{}, modes, terrain_);
+    for (const FootPhase& phase : out.feet->legs[0])
+      if (phase.contact && std::abs(phase.start - kTouchdown) < 1e-9) {
+        EXPECT_GE(phase.regionIndex, 0);
+        return phase.touchdown;
+      }
+    ADD_FAILURE() << "no stance of LF at " << kTouchdown << " s";
+    return Eigen::Vector3d::Constant(NAN);
+  }
+
+  /// The base position where a fresh generator (no history) switches from the stone behind to
+  /// the one ahead: the reference for the hysteresis tests, from the selection itself.
+  double flipPoint() {
+    double x = -0.2;
+    for (; x < 0.4; x += 0.0025) {
+      ReferenceGenerator fresh(robot(), {});
+      if (ahead.contains(touchdown(fresh, x, 0.0)))
+        return x;
+    }
+    ADD_FAILURE() << "no switch to the stone ahead";
+    return x;
+  }
+
+  TerrainInterface terrain_;
+};
+
+TEST_F(TwoStonesAhead, TheChosenStoneIsKeptWhileTheNominalFootholdWobblesPastTheMidpoint) {
+  const double flip = flipPoint();
+  ReferenceSettings settings;
+  settings.footholdSwitchCost = 0.04;  // ~6.5 cm of nominal motion between these usable faces
+  ReferenceGenerator generator(robot(), settings);
+  // Chosen 1 cm before the switch point (stance), kept 1 cm and 4 cm past it: the selection
+  // without history flips there, the hysteresis holds until the stone ahead is better by the
+  // switch cost (~6.5 cm past the switch point: the usable faces, shrunk by the edge margin, are
+  // ~31 cm apart, and d_behind^2 - d_ahead^2 = 31 cm x 2 x shift).
+  EXPECT_TRUE(behind.contains(touchdown(generator, flip - 0.01, 0.0)));
+  EXPECT_TRUE(behind.contains(touchdown(generator, flip + 0.01, 0.01)));
+  EXPECT_TRUE(behind.contains(touchdown(generator, flip + 0.04, 0.02)));
+  ReferenceGenerator fresh(robot(), settings);
+  EXPECT_TRUE(ahead.contains(touchdown(fresh, flip + 0.01, 0.01)));
+  // Clearly better: the choice moves on.
+  EXPECT_TRUE(ahead.contains(touchdown(generator, flip + 0.15, 0.03)));
+}
+
+TEST_F(TwoStonesAhead, TheTouchdownIsFrozenInTheSecondHalfOfTheSwing) {
+  const double flip = flipPoint();
+  ReferenceGenerator generator(robot(), {});  // no hysteresis: the freeze alone
+  // Swing 0.35-0.7 s (planned from the stance before it: a swing first seen at t0 starts at t0
+  // for the generator). Before its middle (0.525 s) the target follows the nominal foothold; after
+  // it, it stays where it was (6.4.5: constraints unaltered in the second half of the swing),
+  // even with the base back where the stone behind wins.
+  EXPECT_TRUE(behind.contains(touchdown(generator, flip - 0.05, 0.30)));  // stance, planned
+  const Eigen::Vector3d beforeMiddle = touchdown(generator, flip + 0.05, 0.45);
+  EXPECT_TRUE(ahead.contains(beforeMiddle));
+  EXPECT_LT((touchdown(generator, flip - 0.15, 0.53) - beforeMiddle).norm(), 1e-12);
+  EXPECT_LT((touchdown(generator, flip - 0.15, 0.65) - beforeMiddle).norm(), 1e-12);
+}
+
 }  // namespace

@@ -79,6 +79,12 @@ struct ReferenceSettings {
   /// apexes, touch-downs) is this far above the surface along its normal, the same as the
   /// measured feet that the flat fallback plane is taken at.
   double footContactOffset = 0.0075;
+  /// Hysteresis of the foothold choice (time consistency, 6.4.5) [m^2, the unit of (6.13)]: a
+  /// stance the previous update already placed keeps its convex foothold region unless another
+  /// one scores better by this much. Between the usable faces of two rows of stones (~24 cm
+  /// apart), 0.02 m^2 lets the nominal foothold move ~4 cm past their midpoint before the choice
+  /// flips (d_old^2 - d_new^2 = gap x 2 x shift). 0: no hysteresis.
+  double footholdSwitchCost = 0.0;
 };
 
 /// Output of one reference update.
