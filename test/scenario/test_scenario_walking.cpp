@@ -78,11 +78,11 @@ TEST(ScenarioWalking, FlatTrot) {
   expectPass(walk("flat", 0, 2.0));
 }
 
-// DISABLED: falls (base_height) at 7.55 s after 1.15 m, 3 missteps (perception, 2 m start
-// platform; was 1.04 s on the start platform). The right stone of the first row (x 1.07-1.27,
-// y -0.48..-0.28) is missing from the segmented regions: the right front foot has no stone on
-// its side and ends up on the left stone of that row (merged with the platform in the 4 cm map),
-// across the body. With perfect terrain this seed passes (SteppingStonesSeed1PerfectTerrain).
+// DISABLED: perception merges and misses stones. Full course with the course held (session 4):
+// fell at 21.08 s after 4.39 m, 8 missteps. First misstep 17.3 s: LF's region spans two stones
+// 4.9 cm apart (2 cm height difference), the planned foothold 1.5 cm inside the true face; then
+// the last row's right stone is missing and RF steps 78 cm from row 9 to the end platform,
+// landing 7 cm short of its edge. With perfect terrain this seed passes the full course.
 TEST(ScenarioWalking, DISABLED_SteppingStonesSeed1) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
   expectPass(walk("stepping_stones", 1, 2.0));  // stops with all feet on stones
@@ -95,10 +95,19 @@ TEST(ScenarioWalking, SteppingStonesSeed1PerfectTerrain) {
   expectPass(walk("stepping_stones", 1, 2.0, true));
 }
 
-// DISABLED: falls (base_height) at 8.59 s after 1.08 m, 3 missteps (perception, 2 m start
-// platform; was 1.36 s). --perfect-terrain: reaches 2.06 m, then 4 missteps while stopping and a
-// fall at 12.6 s; one earlier misstep (7.9 s, front right foot just past a stone edge) where two
-// stones lie 2.7 cm apart at 4 cm different heights (one region in the 4 cm map).
+// Seed 2 on perfect terrain, 2 m: stops on the stones of rows 3-4. Session 3 fell there at
+// 12.55 s after 4 missteps while stopping; with the course held (ScenarioSpec::holdCourse) it
+// passes: 2.16 m, 68 steps, 0 missteps (pmpc scenario, 2 s stop).
+TEST(ScenarioWalking, SteppingStonesSeed2PerfectTerrain) {
+  PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
+  expectPass(walk("stepping_stones", 2, 2.0, true));
+}
+
+// DISABLED: full course with the course held (session 4): fell at 12.06 s after 2.46 m,
+// 7 missteps. RH's region merges two stones 2.7 cm apart at 4 cm different heights (plane 2.4 cm
+// above the true top, foothold 7 mm inside the true face); in the next swing (10.65-11.0 s) the
+// foot runs 27 cm ahead of its reference into the gap (a control-side deviation on top of the
+// merged region). With perfect terrain this seed passes the full course and the 2 m stop.
 TEST(ScenarioWalking, DISABLED_SteppingStonesSeed2) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
   expectPass(walk("stepping_stones", 2, 2.0));
