@@ -92,18 +92,40 @@ void RiccatiSolver::resize(const OcpQpDims& dims) {
   l_.setZero(maxNxu);
 }
 
+void RiccatiRhs::resize(const OcpQpDims& dims) {
+  const int N = dims.horizon();
+  q.resize(N + 1);
+  r.resize(N + 1);
+  b.resize(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    q[k].setZero(dims.nx[k]);
+    r[k].setZero(dims.nu[k]);
+    b[k].setZero(k < N ? dims.nx[k + 1] : 0);
+  }
+  x0.setZero(dims.nx[0]);
+}
+
 QpStatus RiccatiSolver::solve(const OcpQp& qp, OcpQpSolution& solution) {
   // One backward sweep for the matrices and the vectors (each stage's data is read once while it
   // is in cache), then one forward sweep for x, u and the costates.
-  QpStatus status = factorize(qp, true);
+  QpStatus status = factorize(qp, nullptr, nullptr, true);
   if (status.success) {
-    forwardPass(qp, solution);
+    forwardPass(qp, nullptr, solution);
+  }
+  return status;
+}
+
+QpStatus RiccatiSolver::solve(const OcpQp& qp, const RiccatiHessianTerms& terms,
+                              const RiccatiRhs& rhs, OcpQpSolution& solution) {
+  QpStatus status = factorize(qp, &terms, &rhs, true);
+  if (status.success) {
+    forwardPass(qp, &rhs, solution);
   }
   return status;
 }
 
 QpStatus RiccatiSolver::factorize(const OcpQp& qp) {
-  return factorize(qp, false);
+  return factorize(qp, nullptr, nullptr, false);
 }
 
 void RiccatiSolver::enableDynamicsCache() {
@@ -119,7 +141,8 @@ void RiccatiSolver::enableDynamicsCache() {
   dynamicsUnchanged_ = false;
 }
 
-void RiccatiSolver::fillStageCost(const OcpQpStage& stage, int k) {
+void RiccatiSolver::fillStageCost(const OcpQpStage& stage, const RiccatiHessianTerms* terms,
+                                  int k) {
   // Lower triangle of the stage cost Hessian in the order [u; x].
   MatrixMap H = stageHessian(k);
   const int nx = dims_.nx[k];
@@ -132,6 +155,21 @@ void RiccatiSolver::fillStageCost(const OcpQpStage& stage, int k) {
   }
   kernels::copyMatrix(nx, nx, stage.Q.data(), ld(stage.Q),
                       H.data() + nu + static_cast<long>(nu) * ldH, ldH);
+  if (terms == nullptr || terms->kind.empty()) {
+    return;
+  }
+  if (terms->kind[k] == RiccatiHessianTerms::Kind::InputDiagonal) {
+    const vector_t& d = terms->inputDiagonal[k];
+    for (int i = 0; i < nu; ++i) {
+      H(i, i) += d[i];
+    }
+  } else if (terms->kind[k] == RiccatiHessianTerms::Kind::RowFactor) {
+    const matrix_t& G = terms->rowFactor[k];
+    if (G.cols() > 0) {
+      kernels::syrkLowerNT(nu + nx, static_cast<int>(G.cols()), 1.0, G.data(), ld(G), H.data(),
+                           ldH);
+    }
+  }
 }
 
 Eigen::Ref<const matrix_t> RiccatiSolver::lowerFactor(int k) const {
@@ -142,14 +180,15 @@ Eigen::Ref<const matrix_t> RiccatiSolver::lowerFactor(int k) const {
   return L_[k];
 }
 
-bool RiccatiSolver::factorizeStageClassical(const OcpQp& qp, int k) {
+bool RiccatiSolver::factorizeStageClassical(const OcpQp& qp, const RiccatiHessianTerms* terms,
+                                            int k) {
   const OcpQpStage& stage = qp.stages[k];
   const int nx = dims_.nx[k];
   const int nu = dims_.nu[k];
   const int nxNext = dims_.nx[k + 1];
   const int nxu = nu + nx;
   MatrixMap H = stageHessian(k);
-  fillStageCost(stage, k);
+  fillStageCost(stage, terms, k);
   // H += [B A]' P [B A] with the explicit P_{k+1}.
   const matrix_t& Pnext = valueHessian(k + 1);
   auto PBA = PBA_.topLeftCorner(nxNext, nxu);
@@ -175,7 +214,8 @@ bool RiccatiSolver::factorizeStageClassical(const OcpQp& qp, int k) {
   return true;
 }
 
-QpStatus RiccatiSolver::factorize(const OcpQp& qp, bool withVectors) {
+QpStatus RiccatiSolver::factorize(const OcpQp& qp, const RiccatiHessianTerms* terms,
+                                  const RiccatiRhs* vectors, bool withVectors) {
   const int N = dims_.horizon();
   QpStatus status;
   std::fill(kValid_.begin(), kValid_.end(), 0);
@@ -185,10 +225,14 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp, bool withVectors) {
     std::fill(BAtValid_.begin(), BAtValid_.end(), 0);
   }
   if (withVectors) {
-    p_[N] = qp.stages[N].q;
+    p_[N] = vectors ? vectors->q[N] : qp.stages[N].q;
   }
   // Terminal stage: P_N = Q_N.
   P_[N] = qp.stages[N].Q;
+  if (terms != nullptr && !terms->kind.empty() &&
+      terms->kind[N] == RiccatiHessianTerms::Kind::RowFactor) {
+    P_[N].noalias() += terms->rowFactor[N] * terms->rowFactor[N].transpose();  // nu_N = 0
+  }
   pExplicit_[N] = 1;
   factorInH_[N] = 0;
   sqrtValid_[N] = semidefiniteFactor(P_[N], L_[N]) ? 1 : 0;
@@ -234,7 +278,7 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp, bool withVectors) {
       kernels::gemmNN(nxu, nxNext, nxNext, 1.0, BAt.data(), ldBAt, Lnext.data(),
                       static_cast<int>(Lnext.outerStride()), Nm.data(),
                       static_cast<int>(Nfull.outerStride()), true, true);
-      fillStageCost(stage, k);
+      fillStageCost(stage, terms, k);
       kernels::syrkLowerNT(nxu, nxNext, 1.0, Nm.data(), static_cast<int>(Nfull.outerStride()),
                            H.data(), static_cast<int>(H.outerStride()));
       // Input columns need strictly positive pivots (R + B'PB p.d.); the trailing state block is
@@ -249,10 +293,10 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp, bool withVectors) {
       } else if (failed < nu) {
         ok = false;  // input Hessian not p.d.
       } else {
-        ok = factorizeStageClassical(qp, k);  // P_k indefinite: stage cost indefinite in x
+        ok = factorizeStageClassical(qp, terms, k);  // P_k indefinite: stage cost indefinite in x
       }
     } else {
-      ok = factorizeStageClassical(qp, k);
+      ok = factorizeStageClassical(qp, terms, k);
     }
     if (!ok) {
       status.success = false;
@@ -261,14 +305,20 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp, bool withVectors) {
       return status;
     }
     if (withVectors) {
-      backwardVectorStep(stage, k, haveBAt, haveBAtLd);
+      if (vectors) {
+        backwardVectorStep(stage, vectors->q[k], vectors->r[k], vectors->b[k], k, haveBAt,
+                           haveBAtLd);
+      } else {
+        backwardVectorStep(stage, stage.q, stage.r, stage.b, k, haveBAt, haveBAtLd);
+      }
     }
   }
   return status;
 }
 
-void RiccatiSolver::backwardVectorStep(const OcpQpStage& stage, int k, const double* haveBAt,
-                                       int ldBAt) {
+void RiccatiSolver::backwardVectorStep(const OcpQpStage& stage, const vector_t& q,
+                                       const vector_t& r, const vector_t& b, int k,
+                                       const double* haveBAt, int ldBAt) {
   // Matrix-vector work on raw storage with the native kernels (the vector sweeps are bound by
   // reading A, B and the factors; the kernels read each once at the host's vector width).
   const int nx = dims_.nx[k];
@@ -278,18 +328,18 @@ void RiccatiSolver::backwardVectorStep(const OcpQpStage& stage, int k, const dou
   double* t = t_.data();
   if (pExplicit_[k + 1]) {
     const matrix_t& P = P_[k + 1];
-    kernels::gemvN(nxNext, nxNext, 1.0, P.data(), ld(P), stage.b.data(), t, true);
+    kernels::gemvN(nxNext, nxNext, 1.0, P.data(), ld(P), b.data(), t, true);
   } else {
     const Eigen::Ref<const matrix_t> L = lowerFactor(k + 1);
     const int ldL = static_cast<int>(L.outerStride());
-    kernels::trmvLowerT(nxNext, L.data(), ldL, stage.b.data(), v_.data(), true);
+    kernels::trmvLowerT(nxNext, L.data(), ldL, b.data(), v_.data(), true);
     kernels::trmvLowerN(nxNext, L.data(), ldL, v_.data(), t, true);
   }
   t_.head(nxNext) += p_[k + 1];
   // [gu; gx] = [r; q] + [B A]' t
   double* g = gu_.data();
-  gu_.head(nu) = stage.r;
-  gu_.segment(nu, nx) = stage.q;
+  gu_.head(nu) = r;
+  gu_.segment(nu, nx) = q;
   if (haveBAt) {
     // Still in cache from the factorization.
     kernels::gemvN(nu + nx, nxNext, 1.0, haveBAt, ldBAt, t, g, false);
@@ -337,22 +387,37 @@ const matrix_t& RiccatiSolver::valueHessian(int k) const {
 }
 
 void RiccatiSolver::backSubstitute(const OcpQp& qp, OcpQpSolution& solution) {
+  backwardVectorSweep(qp, nullptr);
+  forwardPass(qp, nullptr, solution);
+}
+
+void RiccatiSolver::backSubstitute(const OcpQp& qp, const RiccatiRhs& rhs,
+                                   OcpQpSolution& solution) {
+  backwardVectorSweep(qp, &rhs);
+  forwardPass(qp, &rhs, solution);
+}
+
+void RiccatiSolver::backwardVectorSweep(const OcpQp& qp, const RiccatiRhs* rhs) {
   const int N = dims_.horizon();
-  p_[N] = qp.stages[N].q;
+  p_[N] = rhs ? rhs->q[N] : qp.stages[N].q;
   for (int k = N - 1; k >= 0; --k) {
     // [B A]' of the last factorization when the caller keeps it (interior point): one
     // column-major product instead of two transposed ones on A and B.
     const bool cached = !batSlot_.empty() && BAtValid_[k];
     const double* BAt = cached ? ws_[batSlot_[k]].data() : nullptr;
     const int ldBAt = cached ? static_cast<int>(ws_[batSlot_[k]].outerStride()) : 0;
-    backwardVectorStep(qp.stages[k], k, BAt, ldBAt);
+    const OcpQpStage& stage = qp.stages[k];
+    if (rhs) {
+      backwardVectorStep(stage, rhs->q[k], rhs->r[k], rhs->b[k], k, BAt, ldBAt);
+    } else {
+      backwardVectorStep(stage, stage.q, stage.r, stage.b, k, BAt, ldBAt);
+    }
   }
-  forwardPass(qp, solution);
 }
 
-void RiccatiSolver::forwardPass(const OcpQp& qp, OcpQpSolution& solution) {
+void RiccatiSolver::forwardPass(const OcpQp& qp, const RiccatiRhs* rhs, OcpQpSolution& solution) {
   const int N = dims_.horizon();
-  solution.x[0] = qp.x0;
+  solution.x[0] = rhs ? rhs->x0 : qp.x0;
   for (int k = 0; k < N; ++k) {
     const OcpQpStage& stage = qp.stages[k];
     // u = k_k + K_k x = k_k - Lu^{-T} (Lxu' x): no need to form K.
@@ -368,7 +433,7 @@ void RiccatiSolver::forwardPass(const OcpQp& qp, OcpQpSolution& solution) {
     solution.u[k] = kff_[k] - l_.head(nu);
     costate(k, solution.x[k], solution.lambda[k]);  // L_k is the trailing block of H_k: in cache
     vector_t& xNext = solution.x[k + 1];
-    xNext = stage.b;
+    xNext = rhs ? rhs->b[k] : stage.b;
     kernels::gemvN(nxNext, nx, 1.0, stage.A.data(), ld(stage.A), x, xNext.data(), false);
     kernels::gemvN(nxNext, nu, 1.0, stage.B.data(), ld(stage.B), solution.u[k].data(), xNext.data(),
                    false);

@@ -1,6 +1,9 @@
 // `pmpc bench qp`: times our Riccati OCP-QP (and its interior-point extension) on the random
 // well-posed time-varying problem of issue 3.
 
+#include <time.h>
+
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -13,6 +16,38 @@
 #include "ocs2_core/qp/riccati_solver.h"
 
 namespace {
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+/// Per-phase CPU times and the iteration log of one interior-point solve.
+nlohmann::json profileJson(const ocs2::InteriorPointProfile& p) {
+  nlohmann::json j;
+  j["factorization_cpu_ms"] = p.factorizationMs;
+  j["back_substitution_cpu_ms"] = p.backSubstitutionMs;
+  j["residual_cpu_ms"] = p.residualMs;
+  j["newton_system_cpu_ms"] = p.newtonSystemMs;
+  j["step_cpu_ms"] = p.stepMs;
+  j["completion_cpu_ms"] = p.completionMs;
+  j["completion_attempts"] = p.completionAttempts;
+  j["completed_by_active_set"] = p.completed;
+  j["total_cpu_ms"] = p.totalMs;
+  j["residual_evaluations"] = p.residualEvaluations;
+  nlohmann::json its = nlohmann::json::array();
+  for (const auto& it : p.iterations) {
+    its.push_back({{"mu", it.mu},
+                   {"residual", it.residual},
+                   {"alpha_affine", it.alphaAffine},
+                   {"sigma", it.sigma},
+                   {"alpha", it.alpha},
+                   {"centered_fallback", it.centeredFallback}});
+  }
+  j["iterations"] = its;
+  return j;
+}
 
 int runBenchQp(const std::vector<std::string>& args) {
   pmpc::cli::ArgParser parser("bench qp",
@@ -117,7 +152,23 @@ int runBenchQp(const std::vector<std::string>& args) {
                                       std::to_string(N) + ", nx " + std::to_string(nx) + ", nu " +
                                       std::to_string(nu) + ", neq " + std::to_string(neq) +
                                       ", box " + std::to_string(box) + ")");
-  const auto stats = pmpc::cli::timeRepeated(warmup, repeats, solveOnce);
+  // Thread CPU time per solve next to the wall time: other processes on a loaded machine inflate
+  // the wall figures, not these.
+  std::vector<double> cpuMs;
+  cpuMs.reserve(static_cast<std::size_t>(repeats));
+  const auto stats = pmpc::cli::timeRepeated(warmup, repeats, [&] {
+    const double start = threadCpuMs();
+    solveOnce();
+    cpuMs.push_back(threadCpuMs() - start);
+  });
+  cpuMs.erase(cpuMs.begin(), cpuMs.begin() + warmup);
+  std::sort(cpuMs.begin(), cpuMs.end());
+  ocs2::InteriorPointProfile profile;
+  if (box > 0) {
+    ipm.setProfile(&profile);
+    solveOnce();
+    ipm.setProfile(nullptr);
+  }
   if (!projectionOk) {
     throw std::runtime_error("bench qp: an equality projection failed (rank deficient)");
   }
@@ -133,6 +184,11 @@ int runBenchQp(const std::vector<std::string>& args) {
     }
   }
   nlohmann::json result = pmpc::cli::toJson(stats);
+  result["cpu_median_ms"] = cpuMs[cpuMs.size() / 2];
+  result["cpu_min_ms"] = cpuMs.front();
+  if (box > 0) {
+    result["profile"] = profileJson(profile);
+  }
   result["kkt_residual"] = ocs2::computeKktResidual(qp, solution).max();
   result["equality_residual"] = equalityResidual;
   result["iterations"] = iterations;

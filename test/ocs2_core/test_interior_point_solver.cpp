@@ -196,3 +196,107 @@ TEST(InteriorPointSolver, RecordedSegwayQpsMatchActiveSetOracle) {
     solveAndCheckAgainstOracle(test::loadOcpQp(test::dataFile(name)), sol);
   }
 }
+
+namespace {
+
+/// Residuals of an iterate written out from their definitions with Eigen (independent of the
+/// solver's kernels and of its (1 - alpha) updates); max-abs difference to `held`.
+double maxDeviationFromRecomputedResiduals(const OcpQp& qp, const OcpQpSolution& sol,
+                                           const InteriorPointResiduals& held) {
+  const int N = qp.horizon();
+  double dev = (qp.x0 - sol.x[0] - held.r0).lpNorm<Eigen::Infinity>();
+  for (int k = 0; k <= N; ++k) {
+    const OcpQpStage& st = qp.stages[k];
+    vector_t rdx = st.Q * sol.x[k] + st.q - sol.lambda[k];
+    vector_t rdu = vector_t::Zero(sol.u[k].size());
+    if (k < N) {
+      rdx += st.S.transpose() * sol.u[k] + st.A.transpose() * sol.lambda[k + 1];
+      rdu = st.R * sol.u[k] + st.S * sol.x[k] + st.r + st.B.transpose() * sol.lambda[k + 1];
+      const vector_t rb = st.A * sol.x[k] + st.B * sol.u[k] + st.b - sol.x[k + 1];
+      dev = std::max(dev, (rb - held.rb[k]).lpNorm<Eigen::Infinity>());
+    }
+    if (st.c.size() > 0) {
+      rdx -= st.Cx.transpose() * sol.z[k];
+      if (k < N) {
+        rdu -= st.Cu.transpose() * sol.z[k];
+      }
+      const vector_t rp = st.Cx * sol.x[k] + st.Cu * sol.u[k] + st.c - sol.s[k];
+      dev = std::max(dev, (rp - held.rp[k]).lpNorm<Eigen::Infinity>());
+    }
+    dev = std::max(dev, (rdx - held.rdx[k]).lpNorm<Eigen::Infinity>());
+    if (rdu.size() > 0) {
+      dev = std::max(dev, (rdu - held.rdu[k]).lpNorm<Eigen::Infinity>());
+    }
+  }
+  return dev;
+}
+
+}  // namespace
+
+// The residuals are carried from step to step as (1 - alpha) times the previous ones, never
+// recomputed in between: after every number of iterations they must equal the residuals of the
+// iterate recomputed from the QP (box rows, and general rows with state parts).
+TEST(InteriorPointSolver, ResidualsUpdatedByOneMinusAlphaEqualRecomputedResiduals) {
+  std::mt19937 rng(5);
+  const int N = 20, nx = 12, nu = 6;
+  OcpQpDims boxDims = OcpQpDims::uniform(N, nx, nu, 2 * nu);
+  boxDims.nc[N] = 0;
+  const OcpQp box = makeRandomOcpQp(boxDims, rng, nu, 0.3);
+  const OcpQpDims generalDims = OcpQpDims::uniform(N, nx, nu, 4);
+  OcpQp general = withRowSlots(makeRandomOcpQp(OcpQpDims::uniform(N, nx, nu, 0), rng), generalDims);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int k = 0; k <= N; ++k) {
+    OcpQpStage& s = general.stages[k];
+    for (int i = 0; i < s.Cx.size(); ++i)
+      s.Cx.data()[i] = U(rng);
+    for (int i = 0; i < s.Cu.size(); ++i)
+      s.Cu.data()[i] = U(rng);
+    s.c.setConstant(0.5);
+  }
+  general.x0 = box.x0 * 0.1;
+  for (const OcpQp* qp : {&box, static_cast<const OcpQp*>(&general)}) {
+    for (int iterations = 1; iterations <= 6; ++iterations) {
+      InteriorPointSettings settings;
+      settings.maxIterations = iterations;
+      settings.activeSetCompletion = false;
+      InteriorPointSolver solver(qp->dims(), settings);
+      OcpQpSolution sol;
+      sol.resize(qp->dims());
+      const QpStatus status = solver.solve(*qp, sol);
+      EXPECT_FALSE(status.success) << "converged already: the test would check nothing";
+      EXPECT_LT(maxDeviationFromRecomputedResiduals(*qp, sol, solver.residuals()), 1e-10)
+          << (qp == &box ? "box" : "general") << " rows, " << iterations << " iterations";
+    }
+  }
+}
+
+// The bench's problem class (random time-varying dynamics, all inputs boxed) at a smaller size.
+// Without the completion (the interior point alone, as in session 3 up to the (1 - alpha)
+// residual updates) it takes 11 iterations here; with it, no more may be needed, and both
+// solutions must be the optimum of the active-set oracle.
+TEST(InteriorPointSolver, ActiveSetCompletionNeedsNoMoreIterationsAndMatchesOracle) {
+  std::mt19937 rng(3);
+  const int N = 40, nx = 24, nu = 12;
+  OcpQpDims dims = OcpQpDims::uniform(N, nx, nu, 2 * nu);
+  dims.nc[N] = 0;
+  const OcpQp qp = makeRandomOcpQp(dims, rng, nu, 0.5);
+  int iterations[2] = {0, 0};
+  for (const bool completion : {false, true}) {
+    InteriorPointSettings settings;
+    settings.activeSetCompletion = completion;
+    InteriorPointSolver solver(dims, settings);
+    InteriorPointProfile profile;
+    solver.setProfile(&profile);
+    OcpQpSolution sol;
+    sol.resize(dims);
+    const QpStatus status = solver.solve(qp, sol);
+    ASSERT_TRUE(status.success) << status.message;
+    iterations[completion ? 1 : 0] = status.iterations;
+    std::cout << "completion " << completion << ": iterations " << status.iterations
+              << ", completed by the active set " << profile.completed << "\n";
+    EXPECT_EQ(profile.completed, completion);
+    checkAgainstActiveSetOracle(qp, sol);
+  }
+  EXPECT_LE(iterations[1], iterations[0]);
+  EXPECT_LE(iterations[0], 11);
+}

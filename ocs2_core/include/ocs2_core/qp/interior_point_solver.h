@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "ocs2_core/qp/interior_point_profile.h"
 #include "ocs2_core/qp/riccati_solver.h"
 
 namespace ocs2 {
@@ -15,18 +16,40 @@ struct InteriorPointSettings {
   /// multipliers would drive W = z/s beyond what the Newton systems resolve in double precision.
   scalar_t muTolerance = 1e-12;
   scalar_t fractionToBoundary = 0.995;
+  /// Active-set completion (stages whose rows are all input bounds): once s'z/m is below
+  /// completionMu * max(1, |z|), rows with z > s are imposed as equalities in one Riccati solve of
+  /// the QP itself; its multipliers follow from stationarity. The result is returned if it meets
+  /// every KKT tolerance (else the interior point continues; an active set is tried only once).
+  /// A few nearly degenerate rows (slack and multiplier both ~0) otherwise hold the last
+  /// iterations at ~20x decrease of s'z each.
+  bool activeSetCompletion = true;
+  scalar_t completionMu = 1e-7;
+};
+
+/// Linear KKT residuals of an interior-point iterate: rdx = Qx + S'u + q + A'lambda+ - lambda -
+/// Cx'z, rdu = Ru + Sx + r + B'lambda+ - Cu'z, rp = Cx x + Cu u + c - s, rb = Ax + Bu + b - x+,
+/// r0 = x0 - x_0.
+struct InteriorPointResiduals {
+  std::vector<vector_t> rdx, rdu, rp, rb;
+  vector_t r0;
+  void resize(const OcpQpDims& dims);
+  scalar_t maxAbs() const;
 };
 
 /// Primal-dual interior-point method (Mehrotra predictor-corrector) for the OcpQp with stage-wise
 /// inequalities Cx x + Cu u + c = s >= 0, multipliers z >= 0. Every Newton system is the
 /// unconstrained OcpQp with Hessian H + C'diag(z/s)C and a modified gradient, solved by the
 /// Riccati recursion (HPIPM's approach): one factorization per iteration, two back-substitutions
-/// (predictor and corrector). With W = z/s, the Newton step written for the full new iterate w+
-/// for the step (dw, dlambda) is the OcpQp with Hessian H + C'WC, gradient rd + C'(W rp + rc/s)
-/// and dynamics offsets rb (residuals of the current iterate), where rc = s z (predictor) or
+/// (predictor and corrector). With W = z/s, the Newton step (dw, dlambda) solves the OcpQp with
+/// Hessian H + C'WC, gradient rd + C'(W rp + rc/s), dynamics offsets rb and initial step r0
+/// (residuals of the current iterate), where rc = s z (predictor) or
 /// s z + ds_aff dz_aff - sigma mu (corrector); then ds = C dw + rp, dz = -(rc + z ds)/s.
-/// Residuals are recomputed each iteration, so round-off of the late, ill-conditioned Newton
-/// systems does not accumulate. If Mehrotra's combined step would not decrease s'z, the plain
+/// The QP's matrices are never copied: C'WC reaches the Riccati recursion as RiccatiHessianTerms,
+/// the residuals as RiccatiRhs. The residuals are linear in the iterate and the Newton step solves
+/// their linearization exactly, so a step of length alpha scales them by (1 - alpha): they are
+/// updated that way and recomputed from the QP only when the iterate looks converged (round-off
+/// of the late, ill-conditioned Newton systems is then caught; iterating continues from the
+/// recomputed residuals if needed). If Mehrotra's combined step would not decrease s'z, the plain
 /// centered step (sigma >= 0.5, no second-order term) is taken instead: the combined step can
 /// otherwise cycle between the two bounds of an input. Rows with a single input entry and no
 /// state entries (box rows) update only the diagonal of R.
@@ -46,29 +69,54 @@ class InteriorPointSolver {
   /// point solution (the feedback a barrier-smoothed MPC policy uses).
   const RiccatiSolver& riccati() const { return riccati_; }
 
+  /// Per-phase CPU times and the iteration log of the following solves go to `profile` (cleared
+  /// by each solve); nullptr (the default) switches profiling off.
+  void setProfile(InteriorPointProfile* profile) { profile_ = profile; }
+
+  /// Residuals the solver holds for the iterate of the last solve (updated by (1 - alpha) per
+  /// step, recomputed at convergence).
+  const InteriorPointResiduals& residuals() const { return res_; }
+
  private:
-  void buildNewtonSystem(const OcpQp& qp, const OcpQpSolution& current);
+  void classifyRows(const OcpQp& qp);
+  /// Starting iterate and its residuals; false if the first Riccati solve failed.
+  QpStatus initialize(const OcpQp& qp, OcpQpSolution& sol);
+  void buildHessianTerms(const OcpQp& qp, const OcpQpSolution& current);
   void evaluateRows(const OcpQp& qp, const OcpQpSolution& sol, int k, vector_t& out) const;
-  /// Residuals of the current iterate into rdx_, rdu_, rp_, rb_; returns their max-abs.
-  scalar_t computeResiduals(const OcpQp& qp, const OcpQpSolution& sol);
-  /// Back-substitution of the factorized Newton system for the current rc_; fills trial_ (dw,
-  /// dlambda), ds_, dz_.
-  void solveNewtonStep(const OcpQp& qp, const OcpQpSolution& sol);
-  /// The two halves of solveNewtonStep around the Riccati back-substitution.
+  /// Residuals of the iterate recomputed from the QP.
+  void computeResiduals(const OcpQp& qp, const OcpQpSolution& sol,
+                        InteriorPointResiduals& res) const;
+  /// Active-set completion (see InteriorPointSettings); true if its result, now in sol and res_,
+  /// meets the tolerances.
+  bool tryActiveSetCompletion(const OcpQp& qp, OcpQpSolution& sol, scalar_t tolerance,
+                              scalar_t muTarget);
+  /// Right-hand side of the Newton system for the current rc_ into rhs_.
   void setupNewtonRhs(const OcpQp& qp, const OcpQpSolution& sol);
+  /// ds_, dz_ from the Newton step in step_.
   void finishNewtonStep(const OcpQp& qp, const OcpQpSolution& sol);
-  scalar_t maxStep(const OcpQpSolution& current) const;
+  /// Back-substitution of the factorized Newton system for the current rc_.
+  void solveNewtonStep(const OcpQp& qp, const OcpQpSolution& sol);
+  /// Largest alpha with s + alpha ds >= 0 (primal) and z + alpha dz >= 0 (dual).
+  void maxSteps(const OcpQpSolution& current, scalar_t& primal, scalar_t& dual) const;
+  /// Iterate += alpha step; residuals *= (1 - alpha).
+  void takeStep(OcpQpSolution& sol, scalar_t alpha);
 
   InteriorPointSettings settings_;
   OcpQpDims dims_;
   RiccatiSolver riccati_;
-  OcpQp newton_;                     ///< Newton system (A, B, b copied once per solve)
-  OcpQpSolution trial_;              ///< solution of the Newton system (full new iterate)
-  std::vector<matrix_t> wCu_, wCx_;  ///< diag(W) C per stage
-  std::vector<vector_t> w_, ds_, dz_, dsAff_, dzAff_, y_, rc_, rp_, rdx_, rdu_, rb_;
+  RiccatiHessianTerms terms_;  ///< C'WC per stage (box rows: a diagonal of R)
+  RiccatiRhs rhs_;             ///< right-hand side of the Newton system
+  OcpQpSolution step_;         ///< Newton step (dx, du, dlambda)
+  std::vector<vector_t> w_, ds_, dz_, dsAff_, dzAff_, y_, rc_;
+  InteriorPointResiduals res_, completionRes_;
+  OcpQpSolution completion_;             ///< candidate of the active-set completion
+  std::vector<char> lastCompletionSet_;  ///< active set of the last completion attempt
+  bool completionTried_ = false;
+  bool boxOnly_ = false;                    ///< every stage with rows has box rows only
   std::vector<std::vector<int>> boxIndex_;  ///< per stage/row: input index for box rows, -1 else
   std::vector<char> hasStateRows_, allBox_;
   int totalRows_ = 0;
+  InteriorPointProfile* profile_ = nullptr;
 };
 
 }  // namespace ocs2

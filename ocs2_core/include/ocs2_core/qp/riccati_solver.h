@@ -15,6 +15,24 @@ struct QpStatus {
   std::string message;
 };
 
+/// Right-hand side of a Riccati solve that replaces the QP's own q_k, r_k, b_k and x0 while its
+/// matrices are kept (the interior point's Newton steps: residuals as gradients and offsets).
+struct RiccatiRhs {
+  std::vector<vector_t> q, r, b;  ///< nx_k, nu_k, nx_{k+1} (b_N empty)
+  vector_t x0;
+  void resize(const OcpQpDims& dims);
+};
+
+/// Additions to the stage Hessians [R S'; S Q] of a QP without copying its matrices (the interior
+/// point's C'WC), per stage by kind: diag(R_k) += inputDiagonal[k] (nu_k entries), or
+/// [R S'; S Q]_k += G_k G_k' with G_k = rowFactor[k] ((nu_k + nx_k) x m, [u; x] order).
+struct RiccatiHessianTerms {
+  enum class Kind : char { None, InputDiagonal, RowFactor };
+  std::vector<Kind> kind;  ///< per stage (empty: no additions anywhere)
+  std::vector<vector_t> inputDiagonal;
+  std::vector<matrix_t> rowFactor;
+};
+
 /// Backward Riccati recursion + forward pass for the equality-only OcpQp (inequality rows are
 /// ignored here; see InteriorPointSolver). Stage Hessians are factorized with the "square-root"
 /// variant (P = L L': H = [R S;S' Q] + (L'[B A])'(L'[B A]) by a symmetric rank update, then one
@@ -35,12 +53,17 @@ class RiccatiSolver {
 
   /// factorize() + backSubstitute(). solution must be sized for dims (OcpQpSolution::resize).
   QpStatus solve(const OcpQp& qp, OcpQpSolution& solution);
+  /// Same for the QP whose Hessians carry `terms` and whose vectors are `rhs` (one fused sweep).
+  QpStatus solve(const OcpQp& qp, const RiccatiHessianTerms& terms, const RiccatiRhs& rhs,
+                 OcpQpSolution& solution);
 
   /// Hessian pass: uses A, B, Q, R, S only. Fails if some R_k + B'P B is not p.d.
   QpStatus factorize(const OcpQp& qp);
   /// Vector pass + forward rollout with the last factorization: uses b, q, r, x0. Fills x, u,
   /// lambda of `solution`, and the feedforward and value-gradient terms.
   void backSubstitute(const OcpQp& qp, OcpQpSolution& solution);
+  /// Same with the vectors of `rhs` instead of the QP's own (after solve(qp, terms, rhs', ...)).
+  void backSubstitute(const OcpQp& qp, const RiccatiRhs& rhs, OcpQpSolution& solution);
 
   /// Keep [B_k A_k]' of every stage (allocated here, once per size): after
   /// setDynamicsUnchanged(true), factorizations reuse them instead of transposing the dynamics
@@ -60,16 +83,19 @@ class RiccatiSolver {
  private:
   OcpQpDims dims_;
   /// Classical step for stage k (P_{k+1} indefinite, or P_k not p.s.d. in the square-root path).
-  bool factorizeStageClassical(const OcpQp& qp, int k);
-  /// Matrix sweep; withVectors: also the vector sweep (p_k, k_k) stage by stage (solve()).
-  QpStatus factorize(const OcpQp& qp, bool withVectors);
+  bool factorizeStageClassical(const OcpQp& qp, const RiccatiHessianTerms* terms, int k);
+  /// Matrix sweep; vectors (if given): also the vector sweep (p_k, k_k) stage by stage.
+  QpStatus factorize(const OcpQp& qp, const RiccatiHessianTerms* terms, const RiccatiRhs* vectors,
+                     bool withVectors);
   /// p_k and k_k from p_{k+1}; haveBAt: [B_k A_k]' (leading dimension ldBAt) if the square-root
-  /// step just formed it.
-  void backwardVectorStep(const OcpQpStage& stage, int k, const double* haveBAt, int ldBAt);
+  /// step just formed it. q, r, b: the stage's vectors (the QP's or a RiccatiRhs).
+  void backwardVectorStep(const OcpQpStage& stage, const vector_t& q, const vector_t& r,
+                          const vector_t& b, int k, const double* haveBAt, int ldBAt);
+  void backwardVectorSweep(const OcpQp& qp, const RiccatiRhs* rhs);
   /// x, u from x0 and the costates lambda_k = p_k + P_k x_k.
-  void forwardPass(const OcpQp& qp, OcpQpSolution& solution);
+  void forwardPass(const OcpQp& qp, const RiccatiRhs* rhs, OcpQpSolution& solution);
   void costate(int k, const vector_t& x, vector_t& lambda) const;
-  void fillStageCost(const OcpQpStage& stage, int k);
+  void fillStageCost(const OcpQpStage& stage, const RiccatiHessianTerms* terms, int k);
   /// Lower Cholesky factor of P_k: the trailing block of H_k's factor, or L_k.
   Eigen::Ref<const matrix_t> lowerFactor(int k) const;
 
