@@ -113,9 +113,12 @@ TEST(ScenarioWalking, DISABLED_SteppingStonesSeed2) {
   expectPass(walk("stepping_stones", 2, 2.0));
 }
 
-// DISABLED: falls (base_height) at 3.94 s after 0.91 m, no knee penetration (SDF collision term
-// on; session 2: 3.38 s, knee 22 mm into the box): the right front foot lands on the box's front
-// face 2 cm below the top edge at 3.53 s (a misstep) on the step-up.
+// DISABLED: with the step-down footholds (foothold_hip_height.h) no fall: goal reached at 8.25 s
+// (3.25 m), 64 steps, 0 failed MPC updates, knee penetration 13 mm, but 2 missteps: RF (5.49 s)
+// and RH (7.43 s) touch the far top edge of the box while swinging down (feet 5-9 cm behind
+// their swing references, a foothold flip-flopping between the box top and the floor in the
+// first half of the RH swing). Session-4 start: fell (tilt) 7.19 s at 2.01 m on the far edge,
+// every foothold kept on the box. The step-up passes in both.
 TEST(ScenarioWalking, DISABLED_BoxUpAndDown) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
   expectPass(walk("box", 0, 0.0));
