@@ -119,17 +119,77 @@ void projectQuadraticCost(const ScalarFunctionQuadraticApproximation& c,
 
 void projectLinearDynamics(const VectorFunctionLinearApproximation& d, const EqualityProjection& P,
                            matrix_t& A, matrix_t& B, vector_t& b) {
-  // B du = (B Q) w = (B Q1)(Y dx + y) + (B Q2) v.
+  // B du = (B Q) w = (B Q1)(Y dx + y) + (B Q2) v. A row of B with a single entry v at column c
+  // (the loopshaping filter rows, the joint rows) needs no product with Q: its rows of A~, B~, b~
+  // are A_r + v Px_c, v Pu_c and b_r + v p_c (Px = Q1 Y, Pu = Q2, p = Q1 y). Only the remaining
+  // rows go through B Q and (B Q1) Y, gathered into one compact matrix for the native gemm.
   const int m = P.rank;
   const int nu = static_cast<int>(P.basis.rows());
+  const int nv = nu - m;
+  const int rows = static_cast<int>(d.dfdu.rows());
+  const int nx = static_cast<int>(d.dfdx.cols());
   EqualityProjection::Scratch& s = P.scratch;
-  s.BQ.resize(d.dfdu.rows(), nu);
-  kernels::gemm(1.0, d.dfdu, P.basis, s.BQ, true);
   A = d.dfdx;
-  kernels::gemm(1.0, s.BQ.leftCols(m), P.Y, A, false);
-  B = s.BQ.rightCols(nu - m);
   b = d.f;
-  b.noalias() += s.BQ.leftCols(m) * P.y;
+  B.resize(rows, nv);
+  s.rowEntries.assign(static_cast<std::size_t>(rows), 0);
+  s.rowColumn.assign(static_cast<std::size_t>(rows), 0);
+  int* count = s.rowEntries.data();
+  int* column = s.rowColumn.data();
+  for (int j = 0; j < nu; ++j) {
+    const scalar_t* col = d.dfdu.col(j).data();
+    for (int i = 0; i < rows; ++i) {
+      const bool nonZero = col[i] != 0.0;
+      count[i] += nonZero ? 1 : 0;
+      column[i] = nonZero ? j : column[i];
+    }
+  }
+  s.denseRows.clear();
+  for (int i = 0; i < rows; ++i) {
+    if (count[i] > 1) {
+      s.denseRows.push_back(i);
+    } else if (count[i] == 0) {
+      B.row(i).setZero();
+    } else {
+      const int c = column[i];
+      const scalar_t v = d.dfdu(i, c);
+      A.row(i) += v * P.Px.row(c);
+      B.row(i) = v * P.Pu.row(c);
+      b[i] += v * P.p[c];
+    }
+  }
+  const int nd = static_cast<int>(s.denseRows.size());
+  if (nd == 0) {
+    return;
+  }
+  // Sized for every row once (the dense row count may change with the mode: no reallocation).
+  if (s.denseB.rows() < rows || s.denseB.cols() != nu) {
+    s.denseB.resize(rows, nu);
+  }
+  if (s.BQ.rows() < rows || s.BQ.cols() != nu) {
+    s.BQ.resize(rows, nu);
+  }
+  if (s.BQY.rows() < rows || s.BQY.cols() != nx) {
+    s.BQY.resize(rows, nx);
+  }
+  for (int j = 0; j < nu; ++j) {
+    for (int r = 0; r < nd; ++r) {
+      s.denseB(r, j) = d.dfdu(s.denseRows[static_cast<std::size_t>(r)], j);
+    }
+  }
+  auto BQ = s.BQ.topRows(nd);
+  kernels::gemm(1.0, s.denseB.topRows(nd), P.basis, BQ, true);
+  if (m > 0) {
+    kernels::gemm(1.0, BQ.leftCols(m), P.Y, s.BQY.topRows(nd), true);
+  }
+  for (int r = 0; r < nd; ++r) {
+    const int i = s.denseRows[static_cast<std::size_t>(r)];
+    if (m > 0) {
+      A.row(i) += s.BQY.row(r);
+      b[i] += BQ.row(r).head(m).dot(P.y);
+    }
+    B.row(i) = BQ.row(r).tail(nv);
+  }
 }
 
 void projectLinearDynamics(const VectorFunctionLinearApproximation& d, const EqualityProjection& P,

@@ -298,10 +298,10 @@ TEST(LqrCostToGo, ScalarClosedFormAndDareResidual) {
       std::runtime_error);
 }
 
-TEST(EqualityProjection, EliminatesConstraintAndPreservesCost) {
-  std::mt19937 rng(9);
+namespace {
+/// g + Dx dx + Du du with entries uniform in [-1, 1] (full row rank with probability 1).
+VectorFunctionLinearApproximation randomEquality(std::mt19937& rng, int m, int nx, int nu) {
   std::uniform_real_distribution<double> U(-1, 1);
-  const int nx = 5, nu = 4, m = 2;
   VectorFunctionLinearApproximation g;
   g.setZero(m, nx, nu);
   for (int i = 0; i < g.dfdx.size(); ++i)
@@ -310,6 +310,15 @@ TEST(EqualityProjection, EliminatesConstraintAndPreservesCost) {
     g.dfdu.data()[i] = U(rng);
   for (int i = 0; i < m; ++i)
     g.f[i] = U(rng);
+  return g;
+}
+}  // namespace
+
+TEST(EqualityProjection, EliminatesConstraintAndPreservesCost) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const int nx = 5, nu = 4, m = 2;
+  VectorFunctionLinearApproximation g = randomEquality(rng, m, nx, nu);
   EqualityProjectionWorkspace ws;
   EqualityProjection P;
   ASSERT_TRUE(computeEqualityProjection(g, ws, P));
@@ -350,6 +359,45 @@ TEST(EqualityProjection, EliminatesConstraintAndPreservesCost) {
   // Rank deficient Du is reported.
   g.dfdu.row(1) = 2.0 * g.dfdu.row(0);
   EXPECT_FALSE(computeEqualityProjection(g, ws, P));
+}
+
+// (6.35b) with the row structure of the loopshaped locomotion model: rows of B with no entry,
+// with one entry (filter states, joints: A~ = A + v Px_c, B~ = v Pu_c without products with Q)
+// and dense rows (gathered for the gemm), against the dense definition A + B Px, B Pu, b + B p.
+TEST(EqualityProjection, RowSparseDynamicsMatchTheDenseDefinition) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const int nx = 9, nu = 6;
+  for (int m : {0, 2, 4}) {
+    SCOPED_TRACE("rank " + std::to_string(m));
+    const VectorFunctionLinearApproximation g = randomEquality(rng, m, nx, nu);
+    EqualityProjectionWorkspace ws;
+    EqualityProjection P;
+    ASSERT_TRUE(computeEqualityProjection(g, ws, P));
+    VectorFunctionLinearApproximation d;
+    d.setZero(nx, nx, nu);
+    for (int i = 0; i < d.dfdx.size(); ++i)
+      d.dfdx.data()[i] = U(rng);
+    for (int i = 0; i < nx; ++i)
+      d.f[i] = U(rng);
+    // Rows 0-2 dense, row 3 zero, rows 4-8 one entry each (row 7 in the last column).
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < nu; ++j)
+        d.dfdu(i, j) = U(rng);
+    for (int i = 4; i < nx; ++i)
+      d.dfdu(i, i == 7 ? nu - 1 : (i - 4) % nu) = U(rng);
+    for (int repeat = 0; repeat < 2; ++repeat) {  // second call on the sized scratch
+      VectorFunctionLinearApproximation out;
+      projectLinearDynamics(d, P, out);
+      const matrix_t A = d.dfdx + d.dfdu * P.Px;
+      const matrix_t B = d.dfdu * P.Pu;
+      const vector_t b = d.f + d.dfdu * P.p;
+      EXPECT_LT((out.dfdx - A).cwiseAbs().maxCoeff(), 1e-13);
+      EXPECT_LT((out.dfdu - B).cwiseAbs().maxCoeff(), 1e-13);
+      EXPECT_LT((out.f - b).cwiseAbs().maxCoeff(), 1e-13);
+      EXPECT_EQ(out.dfdu.row(3).cwiseAbs().maxCoeff(), 0.0);
+    }
+  }
 }
 
 TEST(TimeGrid, NodeExactlyAtEveryEvent) {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <vector>
+
 #include "ocs2_core/core/approximation.h"
 
 namespace ocs2 {
@@ -27,6 +29,10 @@ struct EqualityProjection {
   struct Scratch {
     matrix_t basisT, RQ, Rbar, Sbar, M, Yt, YtM, BQ, CuQ;
     vector_t rbar, Rbar11y, Bq;
+    /// projectLinearDynamics: entries and (last) column per row of B, its rows with more than
+    /// one entry, and their products with Q and Y.
+    std::vector<int> rowEntries, rowColumn, denseRows;
+    matrix_t denseB, BQY;
   };
   mutable Scratch scratch;
 };
