@@ -75,6 +75,13 @@ def fmt(value, spec):
         return str(value)
 
 
+def fell_column(result):
+    """'False', or the simulated time of the fall [s]."""
+    if result.get("fell") and result.get("fell_at_s") is not None:
+        return f"{result['fell_at_s']:.1f}s"
+    return str(result.get("fell", "-"))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--pmpc", default="install/perceptive_mpc/lib/perceptive_mpc/pmpc")
@@ -120,7 +127,7 @@ def main():
             notes = result.get("error", "") or ",".join(result.get("fail_reasons", []))
             knee = result.get("max_knee_penetration_m")
             print(f"{label:<18} {seed:>4} {code:>4} {str(result.get('pass', '-')):>5} "
-                  f"{str(result.get('fell', '-')):>5} "
+                  f"{fell_column(result):>5} "
                   f"{fmt(result.get('distance_m'), '.2f'):>5}/"
                   f"{fmt(result.get('goal_distance_m'), '.2f'):<6} "
                   f"{fmt(result.get('steps'), 'd'):>5} {fmt(result.get('missteps'), 'd'):>4} "
