@@ -13,6 +13,7 @@
   <arg name="bag" default="$(env HOME)/.ros/perceptive_mpc_flat.bag"/>
   <arg name="mode" default="realtime"/>
   <arg name="duration" default="0" doc="stop after this much sim time [s] (0: never)"/>
+  <arg name="terrain_wait" default="5" doc="lockstep: wall seconds the controller waits for perception's terrain"/>
   <arg name="summary_file" default="" doc="controller_node's JSON run summary (empty: none)"/>
   <arg name="sim_config" default="$(find perceptive_mpc)/config/sim.yaml"/>
   <arg name="perception_config" default="$(find perceptive_mpc)/config/perception.yaml"/>
@@ -28,6 +29,7 @@
     <arg name="mode" value="$(arg mode)"/>
     <arg name="duration" value="$(arg duration)"/>
     <arg name="summary_file" value="$(arg summary_file)"/>
+    <arg name="terrain_wait" value="$(arg terrain_wait)"/>
     <arg name="sim_config" value="$(arg sim_config)"/>
     <arg name="perception_config" value="$(arg perception_config)"/>
   </include>

@@ -14,6 +14,7 @@
   <arg name="speed" default="0.5" doc="forward speed command [m/s] until a /cmd_vel arrives"/>
   <arg name="stand_time" default="0" doc="controller: stand this long [s of sim time] before the gait starts (pmpc scenario: 0.5)"/>
   <arg name="in_place_time" default="0" doc="controller: then the gait in place this long [s] before speed (pmpc scenario: 1.0)"/>
+  <arg name="terrain_wait" default="5" doc="controller in lockstep: wall seconds to wait for perception's terrain before planning on an older one (the run is then no longer deterministic)"/>
   <arg name="controller" default="false" doc="start controller_node (false: the robot stands on sim_node's fallback)"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/perceptive_mpc.rviz"/>
   <arg name="record" default="false" doc="rosbag record the run into $(arg bag)"/>
@@ -59,6 +60,7 @@
     <param name="speed" value="$(arg speed)"/>
     <param name="stand_time" value="$(arg stand_time)"/>
     <param name="in_place_time" value="$(arg in_place_time)"/>
+    <param name="terrain_wait" value="$(arg terrain_wait)"/>
     <param name="robot_config" value="$(arg robot_config)"/>
     <param name="locomotion_config" value="$(arg locomotion_config)"/>
     <param name="control_config" value="$(arg control_config)"/>

@@ -22,8 +22,9 @@
 // then the fill is skipped with a warning.
 //
 // Deterministic by construction (so that a replayed bag reproduces the terrain exactly): an
-// update is triggered by the first cloud of a newer scan stamp, once the fused data spans at
-// least one update period since the last update, and covers every cloud fused before it; it is
+// update is triggered by the first cloud of a newer scan stamp, once the fused data reaches the
+// next update time (one update period after the last on the nominal grid, within a quarter
+// period), and covers every cloud fused before it; it is
 // stamped with the newest fused cloud. Nothing depends on wall time or on when callbacks run.
 
 #include <cstdint>
@@ -167,7 +168,7 @@ class PerceptionNode {
   void fuse(const sensor_msgs::PointCloud2& cloud) {
     const ros::Time cloudStamp = cloud.header.stamp;
     if (cloudCount_ > 0 && cloudStamp > lastFused_ &&
-        (lastUpdate_.isZero() || (lastFused_ - lastUpdate_).toSec() >= updatePeriod_ - 1e-6)) {
+        (nextUpdate_.isZero() || lastFused_ >= nextUpdate_ - updateTolerance())) {
       publishTerrain();
     }
     const Eigen::Isometry3d sensorInWorld = toIsometry(
@@ -186,7 +187,14 @@ class PerceptionNode {
     perception::PipelineTimings timings;
     const perception::TerrainModelPtr model =
         perception::buildTerrainModel(map_, params_, std::nullopt, &timings);
-    lastUpdate_ = lastFused_;
+    // Next update one period after this one on the nominal grid: a scan one control tick late
+    // (the sim emits a scan at the first tick at or after its time, and its summed clock can fall
+    // a hair short) is still on it. Spacing the updates by the stamps instead skipped the update
+    // after a late scan, and in lockstep the controller (terrain stamped > t - 0.125 s) then
+    // waited for a terrain that needed the next scan, which needed the controller: from 16.3 s
+    // of sim time on, every stepping-stones run stalled for the whole terrain_wait.
+    const bool onGrid = !nextUpdate_.isZero() && lastFused_ <= nextUpdate_ + updateTolerance();
+    nextUpdate_ = (onGrid ? nextUpdate_ : lastFused_) + ros::Duration(updatePeriod_);
     ++updates_;
     totalMs_ += timings.totalMs;
     maxMs_ = std::max(maxMs_, timings.totalMs);
@@ -219,7 +227,9 @@ class PerceptionNode {
   bool fillPending_ = true;
 
   ros::Time lastFused_;
-  ros::Time lastUpdate_;
+  ros::Time nextUpdate_;  ///< nominal stamp of the next update (zero: at the first newer scan)
+  /// Scans this close to the update grid count as on it [s].
+  ros::Duration updateTolerance() const { return ros::Duration(0.25 * updatePeriod_); }
   std::uint32_t cloudCount_ = 0;
   int updates_ = 0;
   int droppedClouds_ = 0;

@@ -40,10 +40,11 @@ constexpr double kWallGuardSeconds = 240.0;   // hang guard only; rostest's time
 constexpr std::int64_t kTickNs = 2'500'000;   // 400 Hz control tick
 constexpr std::int64_t kScanNs = 50'000'000;  // 20 Hz depth scans and terrain updates
 
-/// Processes callbacks until `done()` (true) or the wall-clock guard expires (false).
+/// Processes callbacks until `done()` (true) or the wall-clock guard (a hang guard, not a speed
+/// requirement) expires (false).
 template <typename Done>
-bool spinUntil(Done done) {
-  const ros::WallTime guard = ros::WallTime::now() + ros::WallDuration(kWallGuardSeconds);
+bool spinUntil(Done done, double guardSeconds = kWallGuardSeconds) {
+  const ros::WallTime guard = ros::WallTime::now() + ros::WallDuration(guardSeconds);
   while (ros::ok() && !done()) {
     if (ros::WallTime::now() > guard) {
       return false;
@@ -338,7 +339,10 @@ void expectWalksThreeMetersWithoutFall() {
           fallTime = simTime;
         }
       });
-  ASSERT_TRUE(spinUntil([&] { return fell || distance >= 3.0 || simTime > 20.0; }));
+  // 20 s of sim time in lockstep took 250 s of wall time at load 38 (rostest's time-limit of the
+  // walk tests is 900 s).
+  ASSERT_TRUE(spinUntil([&] { return fell || distance >= 3.0 || simTime > 20.0; }, 840.0))
+      << "after " << simTime << " s of sim time, " << distance << " m";
   EXPECT_FALSE(fell) << "fell after " << fallTime << " s of sim time, " << distance << " m";
   EXPECT_GE(distance, 3.0) << "walked " << distance << " m in " << simTime << " s of sim time";
 }
