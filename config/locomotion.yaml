@@ -75,5 +75,8 @@ references:
   # centred 0.0225 m above the frame. Foothold / swing targets from the terrain are lifted by it.
   foot_contact_offset: 0.0075
   # Hysteresis of the foothold choice [m^2, the unit of (6.13)]: a stance already placed keeps
-  # its region unless another scores better by this much (0: off).
+  # its region unless another scores better by this much (0: off). 0.02 (session 4, stones,
+  # course held): perception seed 0 1.57 -> 3.15 m, seed 2 fell at 2.46 m -> 5.76 m, no fall,
+  # 2 missteps; but perfect-terrain seed 7 fell at 0.82 m (was a pass) and
+  # SteppingStonesSeed2PerfectTerrain got a misstep: left off.
   foothold_switch_cost: 0.0

@@ -113,6 +113,13 @@ TEST(ScenarioWalking, DISABLED_SteppingStonesSeed2) {
   expectPass(walk("stepping_stones", 2, 2.0));
 }
 
+// Perception in the loop, 2 m, stop on the stones: seed 3 (the full course passes with the course
+// held: 5.76 m, 162 steps, 0 missteps; seeds 1 and 2 still lose stones in the segmentation).
+TEST(ScenarioWalking, SteppingStonesSeed3) {
+  PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
+  expectPass(walk("stepping_stones", 3, 2.0));
+}
+
 // DISABLED: with the step-down footholds (foothold_hip_height.h) no fall: goal reached at 8.25 s
 // (3.25 m), 64 steps, 0 failed MPC updates, knee penetration 13 mm, but 2 missteps: RF (5.49 s)
 // and RH (7.43 s) touch the far top edge of the box while swinging down (feet 5-9 cm behind
