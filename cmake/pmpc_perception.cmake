@@ -23,6 +23,7 @@ set(PMPC_PERCEPTION_SOURCES
   perception/src/torso_layer.cpp
   perception/src/terrain_model.cpp
   perception/src/footprint_initialization.cpp
+  perception/src/region_accuracy.cpp
   perception/src/perception_params.cpp)
 
 pmpc_add_library(pmpc_perception
@@ -74,3 +75,28 @@ list(APPEND PMPC_CLI_SOURCES
   ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_perception.cpp
   ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_sdf.cpp)
 list(APPEND PMPC_CLI_LIBRARIES pmpc_perception)
+
+# The perception oracle of the stepping stones (issue 9): the simulated depth sensors walk the
+# scenario's path through the closed loop's PerceptionLoop (pmpc_scenario) and the terrain model
+# is compared with the true stone faces. pmpc_scenario and the pmpc CLI target are defined by
+# later fragments, so this part runs at the end of the top-level directory.
+function(pmpc_perception_oracle_targets)
+  if(NOT TARGET pmpc_scenario)
+    return()
+  endif()
+  pmpc_add_library(pmpc_perception_walk
+    SOURCES ${PROJECT_SOURCE_DIR}/src/tools/perception_walk/stones_perception_walk.cpp
+    INCLUDE_DIRS $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src/tools>
+    PUBLIC_LIBS pmpc_scenario)
+  if(TARGET pmpc)
+    target_sources(pmpc PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/cmd_segment_stones.cpp)
+    target_link_libraries(pmpc PRIVATE pmpc_perception_walk)
+  endif()
+  # Every stone along the walk of seed 1 is its own region, inside its true face (ground truth
+  # from the scene generator); plus the comparison itself on hand-built regions.
+  pmpc_add_gtest(test_perception_stepping_stones
+    SOURCES test/perception/test_stepping_stones_perception.cpp
+            test/perception/test_region_accuracy.cpp
+    LIBS pmpc_perception_walk)
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL pmpc_perception_oracle_targets)

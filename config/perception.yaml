@@ -11,9 +11,14 @@ fusion:                   # per-cell scalar Kalman filter (elevation-mapping sty
   mahalanobis_limit: 3.0  # beyond: higher point replaces the cell, lower point is ignored
   process_noise_std: 0.0  # sigma added to every cell per update [m]
 
+filter:                   # section 6.3.1, after inpainting
+  median: structure_preserving  # plain (thesis 3x3) | structure_preserving: keeps 1-cell gaps, walls, corners
+
 steppability:             # eq. (6.2), 3x3 neighbourhood
   max_normal_std: 0.02    # sigma_n [m]
   min_normal_z: 0.82      # 35 deg
+  drop_height: 0.0        # window cells this far below the cell are left out (a drop-off beside it) [m]; 0 = full window
+  min_window_cells: 4     # cells the window keeps after leaving out drop-offs
 
 segmentation:             # eq. (6.3) and boundaries
   max_normal_std: 0.025   # sigma_n [m]

@@ -126,6 +126,36 @@ void medianFilter3x3(const Layer& in, Layer& out) {
   }
 }
 
+namespace {
+/// Median of the cell and its two neighbours along one axis (NaN neighbours replaced by the cell).
+inline float medianOf3(float a, float centre, float b) {
+  a = std::isfinite(a) ? a : centre;
+  b = std::isfinite(b) ? b : centre;
+  return std::max(std::min(a, b), std::min(std::max(a, b), centre));
+}
+}  // namespace
+
+void structurePreservingMedian3x3(const Layer& in, Layer& out) {
+  medianFilter3x3(in, out);
+  const int rows = static_cast<int>(in.rows());
+  const int cols = static_cast<int>(in.cols());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  auto at = [&](int i, int j) { return i < 0 || i >= rows || j < 0 || j >= cols ? nan : in(i, j); };
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) {
+      const float c = in(i, j);
+      const float m = out(i, j);
+      if (!std::isfinite(c) || !(m != c)) {
+        continue;
+      }
+      const float alongX = medianOf3(at(i - 1, j), c, at(i + 1, j));
+      const float alongY = medianOf3(at(i, j - 1), c, at(i, j + 1));
+      out(i, j) = m > c ? std::max(c, std::min(m, std::min(alongX, alongY)))
+                        : std::min(c, std::max(m, std::max(alongX, alongY)));
+    }
+  }
+}
+
 }  // namespace pmpc::perception
 
 namespace pmpc::perception {

@@ -25,7 +25,14 @@ PerceptionParams readParams(const config::ConfigNode& root) {
   const config::ConfigNode steppability = root.child("steppability");
   p.steppability.maxNormalStdDev = steppability.getDouble("max_normal_std", {0.0, 1.0});
   p.steppability.minNormalZ = steppability.getDouble("min_normal_z", {0.0, 1.0});
+  p.steppability.dropHeight = steppability.getDouble("drop_height", {0.0, 1.0});
+  p.steppability.minWindowCells = steppability.getInt("min_window_cells", {3, 9});
   steppability.finish();
+
+  const config::ConfigNode filter = root.child("filter");
+  p.structurePreservingMedian =
+      filter.getChoice("median", {"plain", "structure_preserving"}) == "structure_preserving";
+  filter.finish();
 
   const config::ConfigNode segmentation = root.child("segmentation");
   p.segmentation.maxNormalStdDev = segmentation.getDouble("max_normal_std", {0.0, 1.0});

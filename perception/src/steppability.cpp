@@ -3,7 +3,47 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pmpc_perception/plane_fit.h"
+
 namespace pmpc::perception {
+
+namespace {
+
+bool hasDropOff(const Layer& height, int i, int j, float hc, double dropHeight) {
+  for (int di = -1; di <= 1; ++di) {
+    for (int dj = -1; dj <= 1; ++dj) {
+      if (height(i + di, j + dj) < hc - dropHeight) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+/// (6.1)-(6.2) on the window cells that are not a drop-off below the cell (general eigen solve:
+/// the window is no longer symmetric).
+bool steppableWithoutDropOffs(const GridGeometry& grid, const Layer& height, int i, int j,
+                              const SteppabilityParams& params) {
+  const float hc = height(i, j);
+  MomentAccumulator moments;
+  for (int di = -1; di <= 1; ++di) {
+    for (int dj = -1; dj <= 1; ++dj) {
+      const float h = height(i + di, j + dj);
+      if (h >= hc - params.dropHeight) {
+        // Relative coordinates: no cancellation in the moments.
+        moments.add(Eigen::Vector3d(di * grid.resolution, dj * grid.resolution,
+                                    static_cast<double>(h) - hc));
+      }
+    }
+  }
+  if (moments.count() < std::max(3, params.minWindowCells)) {
+    return false;
+  }
+  const PlaneFit fit = moments.fit();
+  return fit.normalStdDev <= params.maxNormalStdDev && fit.normal.z() >= params.minNormalZ;
+}
+
+}  // namespace
 
 void computeSteppability(const GridGeometry& grid, const Layer& height,
                          const SteppabilityParams& params, Layer& steppability) {
@@ -41,6 +81,10 @@ void computeSteppability(const GridGeometry& grid, const Layer& height,
         }
       }
       if (!complete) {
+        continue;
+      }
+      if (params.dropHeight > 0.0 && hasDropOff(height, i, j, hc, params.dropHeight)) {
+        steppability(i, j) = steppableWithoutDropOffs(grid, height, i, j, params) ? 1.0F : 0.0F;
         continue;
       }
       const double meanZ = sumZ / 9.0;

@@ -48,7 +48,11 @@ TerrainModelPtr buildTerrainModel(const ElevationMap& map, const PerceptionParam
   auto stage = std::chrono::steady_clock::now();
   Layer inpainted = map.height;
   inpaintWithBorderMinimum(inpainted);
-  medianFilter3x3(inpainted, model->elevation);
+  if (params.structurePreservingMedian) {
+    structurePreservingMedian3x3(inpainted, model->elevation);
+  } else {
+    medianFilter3x3(inpainted, model->elevation);
+  }
   t.filterMs = millisecondsSince(stage);
 
   stage = std::chrono::steady_clock::now();

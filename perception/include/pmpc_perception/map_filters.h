@@ -15,6 +15,16 @@ int inpaintWithBorderMinimum(Layer& height);
 /// `out` may not alias `in`.
 void medianFilter3x3(const Layer& in, Layer& out);
 
+/// The 3x3 median of section 6.3.1 without its damage to thin structures: it removes isolated
+/// outliers but keeps a cell that continues a line of cells along x or along y. A cell the median
+/// would raise (a possible hole) rises at most to the smaller of its two 1x3 medians (along x,
+/// along y), a cell the median would lower (a possible spike) falls at most to the larger of them.
+/// So a gap one cell wide between two stones stays a gap (the plain median fills it from the 6
+/// stone cells of the window), a convex corner of a stone stays (the plain median cuts it: 4 of 9
+/// cells), while a single spike or pit goes. NaN neighbours count as the cell itself in the 1x3
+/// medians. `out` may not alias `in`.
+void structurePreservingMedian3x3(const Layer& in, Layer& out);
+
 }  // namespace pmpc::perception
 
 namespace pmpc::perception {

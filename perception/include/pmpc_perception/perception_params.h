@@ -16,6 +16,9 @@ struct PerceptionParams {
   double resolution = 0.04;  ///< elevation map cell size [m]
   double mapLength = 8.0;    ///< side of the robot-centred fused map [m]
   FusionParams fusion;
+  /// 3x3 median after inpainting: plain (thesis) or structurePreservingMedian3x3, which keeps
+  /// one-cell gaps, walls and corners.
+  bool structurePreservingMedian = true;
   SteppabilityParams steppability;
   PlaneSegmentationParams segmentation;
   double sdfVerticalMargin = 0.02;  ///< added to non-steppable cells before the SDF [m] (6.3.3)
