@@ -99,6 +99,7 @@ void SqpSolver::setInitialGuess(const Policy& guess) {
   }
   policy_ = guess;
   hasSolution_ = true;
+  previousModesKnown_ = false;  // an external guess: its mode schedule is not the solver's
 }
 
 const matrix_t& SqpSolver::valueHessian0() const {
@@ -114,18 +115,43 @@ scalar_t SqpSolver::nodeWeight(int k) const {
 }
 
 void SqpSolver::initializeTrajectories(scalar_t t0, const vector_t& x0,
-                                       const ModeSchedule& modeSchedule,
                                        const TargetTrajectories& targets) {
   const int N = static_cast<int>(grid_.size()) - 1;
   const int nu = problem_->inputDim();
+  const bool warm = hasSolution_ && !policy_.empty();
+  const scalar_t previousEnd = warm ? policy_.finalTime() : t0;
   x_.resize(N + 1);
   u_.resize(N + 1);
+  guesses_.resize(N + 1);
+  // Side of an event the shift reads (6.5.1: nodes sit exactly at events): a regular node plans
+  // the interval after its time, a pre-event (and the terminal) node the one before. The same
+  // tolerance as the grid's: with an accumulated clock t0 can lie 1e-14 s before an event that
+  // the grid counts as passed, and the policy's plain lookup at t0 then returned the loaded
+  // pre-event side for a node already in swing (27 N of (6.25) at node 0 in closed loop).
+  const scalar_t side = 1e-9 * std::max(1.0, grid_.back().time - grid_.front().time);
   for (int k = 0; k <= N; ++k) {
     const scalar_t t = grid_[k].time;
-    if (hasSolution_ && !policy_.empty()) {
+    NodeGuess& guess = guesses_[k];
+    if (warm) {
       // Warm start: shift the previous solution (held constant beyond its end).
-      policy_.nominal(std::min(t, policy_.finalTime()), xGuess_, uGuess_);
+      const scalar_t tRead = k < N && !grid_[k].preEvent ? t + side : t - side;
+      policy_.nominal(std::min(tRead, previousEnd), xGuess_, uGuess_);
+      if (t > previousEnd) {
+        guess.origin = GuessOrigin::Extended;
+        guess.guessMode =
+            previousModesKnown_ ? policy_.modeSchedule.modeAt(previousEnd - 1e-9) : grid_[k].mode;
+      } else {
+        // Mode the previous solution planned on this node's interval (a pre-event node has no
+        // interval: the mode before the event, like the grid's).
+        const scalar_t tMid =
+            k < N && !grid_[k].preEvent ? 0.5 * (t + grid_[k + 1].time) : t - 1e-9;
+        guess.guessMode = previousModesKnown_ ? policy_.modeSchedule.modeAt(tMid) : grid_[k].mode;
+        guess.origin =
+            guess.guessMode == grid_[k].mode ? GuessOrigin::Shifted : GuessOrigin::ModeChanged;
+      }
     } else {
+      guess.origin = GuessOrigin::Cold;
+      guess.guessMode = grid_[k].mode;
       xGuess_ = x0;
       if (!targets.empty() && targets.inputs.front().size() == nu) {
         uGuess_ = targets.inputAt(t);
@@ -140,8 +166,31 @@ void SqpSolver::initializeTrajectories(scalar_t t0, const vector_t& x0,
       u_[k].resize(0);
     }
   }
-  (void)t0;
-  (void)modeSchedule;
+  if (problem_->initializer) {
+    problem_->initializer->initialize(grid_, guesses_, targets, x_, u_);
+  }
+  // Nodes past the previous end: integrate from the node before instead of holding its state.
+  // A held state leaves a defect of one interval's motion at the new last node every update,
+  // which alone keeps theta above theta_max in steady state.
+  StageInfo info{0.0, 0, &targets};
+  WorkerScratch& ws = scratch_[0];
+  for (int k = 1; k <= N; ++k) {
+    if (guesses_[k].origin != GuessOrigin::Extended) {
+      continue;
+    }
+    const GridNode& before = grid_[k - 1];
+    if (before.preEvent) {
+      problem_->dynamics->jumpMap(before.time, before.mode, before.postMode, x_[k - 1], ws.vector);
+    } else {
+      info.time = before.time;
+      info.mode = before.mode;
+      discreteFlow(*problem_->dynamics, settings_.integrator, info, grid_[k].time - before.time,
+                   x_[k - 1], u_[k - 1], ws.discretization, ws.vector);
+    }
+    if (nonFiniteMarker(ws.vector) == 0.0) {
+      x_[k] = ws.vector;
+    }
+  }
 }
 
 void SqpSolver::resizeForGrid() {
@@ -400,9 +449,8 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
   targets_ = &targets;
   makeTimeGrid(t0, tf, settings_.dt, modeSchedule, grid_);
   const int N = static_cast<int>(grid_.size()) - 1;
-  initializeTrajectories(t0, x0, modeSchedule, targets);
+  initializeTrajectories(t0, x0, targets);
   resizeForGrid();
-  policy_.modeSchedule = modeSchedule;
   if (!workersWarm_ && pool_.numThreads() > 1) {
     // Nodes go to whichever worker is free, so a thread may meet a term (and size its
     // thread-local scratch) for the first time in any later solve: let every thread evaluate
@@ -578,6 +626,9 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
     result.finalTheta = ls.merit.theta;
     hasSolution_ = true;
     buildPolicy();
+    // The schedule this solution was planned for (the next warm start compares modes with it).
+    policy_.modeSchedule = modeSchedule;
+    previousModesKnown_ = true;
     const bool smallCostChange =
         std::abs(ls.merit.cost - current.cost) <=
             settings_.costTolerance * (1.0 + std::abs(current.cost)) &&

@@ -44,7 +44,8 @@ int runPlan(const std::vector<std::string>& args) {
   parser.addString("config", "", "locomotion settings YAML (default: config/locomotion.yaml)");
   parser.addString("log", "",
                    "CSV file, one row per MPC update: base pose, SQP merit / theta / step size / "
-                   "line-search branch, cost and min h of every term (empty: none)");
+                   "line-search branch (at the warm start), theta after the step, cost and min h "
+                   "of every term (empty: none)");
   if (!parser.parse(args))
     return 0;
   const std::string terrainName = parser.getString("terrain");
@@ -112,7 +113,7 @@ int runPlan(const std::vector<std::string>& args) {
       const Eigen::VectorXd xRef = mpc.lastTargets().targets.stateAt(t);
       if (header) {
         log << "t,x,y,z,yaw,pitch,roll,z_ref,pitch_ref,status,merit_cost,theta,alpha,branch,"
-               "step_norm,min_soft,max_dynamics,max_equality";
+               "step_norm,min_soft,max_dynamics,max_equality,theta_after";
         for (const auto& term : terms)
           log << ',' << term.name << "_cost," << term.name << "_min";
         log << '\n';
@@ -122,7 +123,7 @@ int runPlan(const std::vector<std::string>& args) {
           << x[2] << ',' << xRef[5] << ',' << xRef[1] << ',' << ocs2::toString(update.status) << ','
           << it.cost << ',' << it.theta << ',' << it.alpha << ',' << ocs2::toString(it.branch)
           << ',' << it.stepNorm << ',' << it.minSoftConstraint << ',' << it.maxDynamicsViolation
-          << ',' << it.maxEqualityViolation;
+          << ',' << it.maxEqualityViolation << ',' << update.theta;
       for (const auto& term : terms) {
         log << ',' << term.cost << ',' << term.minValue;
       }

@@ -5,6 +5,7 @@
 
 #include "ocs2_core/constraint/constraint_terms.h"
 #include "ocs2_core/constraint/soft_inequality.h"
+#include "ocs2_core/core/initializer.h"
 #include "ocs2_core/cost/cost_terms.h"
 #include "ocs2_core/dynamics/system_dynamics.h"
 
@@ -24,6 +25,9 @@ struct OptimalControlProblem {
   std::vector<std::shared_ptr<const TerminalCost>> terminalCosts;
   std::vector<std::shared_ptr<const StateInputConstraint>> equalityConstraints;
   std::vector<std::shared_ptr<const StateInputConstraint>> hardInequalities;
+  /// Optional warm start of nodes the shift cannot supply (initializer.h). Not carried over by
+  /// makeLoopshapingProblem (its variables differ).
+  std::shared_ptr<const Initializer> initializer;
 
   int stateDim() const { return dynamics->stateDim(); }
   int inputDim() const { return dynamics->inputDim(); }

@@ -84,7 +84,9 @@ struct SqpResult {
 /// Multiple-shooting SQP (Algorithm 3) on the time grid of (t0, tf, dt, mode schedule):
 /// LQ approximation in parallel over nodes (6.26), (6.30)-(6.32), equality projection (6.34),
 /// Riccati / interior-point QP (6.35), back substitution (6.33), filter line search (Algorithm 4).
-/// Warm start: the previous solution is interpolated onto the new grid ("shift").
+/// Warm start: the previous solution is interpolated onto the new grid ("shift"); nodes past its
+/// end get the held input and integrated states, and the problem's Initializer (if any) rewrites
+/// nodes whose mode changed or that entered the horizon.
 /// Workspace is reused: after the first iteration on a grid size, iterations do not allocate
 /// (unless a problem term does).
 class SqpSolver {
@@ -113,8 +115,7 @@ class SqpSolver {
   const vector_t& valueGradient0() const;
 
  private:
-  void initializeTrajectories(scalar_t t0, const vector_t& x0, const ModeSchedule& modeSchedule,
-                              const TargetTrajectories& targets);
+  void initializeTrajectories(scalar_t t0, const vector_t& x0, const TargetTrajectories& targets);
   void resizeForGrid();
   /// LQ model of node k at (x_, u_), also fills the node's merit contributions.
   void approximateNode(int k, int worker);
@@ -155,7 +156,10 @@ class SqpSolver {
   Policy policy_;
   std::vector<matrix_t> fullGains_;
   bool hasSolution_ = false;
-  bool workersWarm_ = false;  ///< every pool thread has evaluated every node once
+  /// policy_.modeSchedule is the schedule the previous solution was planned for.
+  bool previousModesKnown_ = false;
+  std::vector<NodeGuess> guesses_;  ///< origin of each node's initial guess (initializer.h)
+  bool workersWarm_ = false;        ///< every pool thread has evaluated every node once
 };
 
 }  // namespace ocs2
