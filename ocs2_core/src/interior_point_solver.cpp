@@ -191,13 +191,24 @@ void InteriorPointSolver::buildHessianTerms(const OcpQp& qp, const OcpQpSolution
 }
 
 QpStatus InteriorPointSolver::initialize(const OcpQp& qp, OcpQpSolution& sol) {
-  // Start from the unconstrained optimum (dynamics feasible); s = max(c(w0), 1), z = 1.
-  // This first factorization transposes and caches the dynamics, later ones reuse them.
-  riccati_.setDynamicsUnchanged(false);
-  const QpStatus status = riccati_.solve(qp, sol);
-  riccati_.setDynamicsUnchanged(true);
-  if (!status.success) {
-    return status;
+  QpStatus status;
+  if (settings_.coldStart) {
+    // w = 0, lambda = 0: the first Newton system transposes and caches the dynamics.
+    riccati_.setDynamicsUnchanged(false);
+    for (int k = 0; k <= dims_.horizon(); ++k) {
+      sol.x[k].setZero();
+      sol.u[k].setZero();
+      sol.lambda[k].setZero();
+    }
+  } else {
+    // Start from the unconstrained optimum (dynamics feasible); s = max(c(w0), 1), z = 1.
+    // This first factorization transposes and caches the dynamics, later ones reuse them.
+    riccati_.setDynamicsUnchanged(false);
+    status = riccati_.solve(qp, sol);
+    riccati_.setDynamicsUnchanged(true);
+    if (!status.success) {
+      return status;
+    }
   }
   for (int k = 0; k <= dims_.horizon(); ++k) {
     if (dims_.nc[k] == 0) {
@@ -298,6 +309,7 @@ QpStatus InteriorPointSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {
     setupNewtonRhs(qp, sol);
     clock.lap(&InteriorPointProfile::newtonSystemMs);
     status = riccati_.solve(qp, terms_, rhs_, step_);
+    riccati_.setDynamicsUnchanged(true);
     clock.lap(&InteriorPointProfile::factorizationMs);
     if (!status.success) {
       status.iterations = iter;

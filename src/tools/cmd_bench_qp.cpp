@@ -61,6 +61,8 @@ int runBenchQp(const std::vector<std::string>& args) {
   parser.addInt("box", 0, "", "boxed inputs per stage (-0.5 <= u_i <= 0.5), interior point");
   parser.addDouble("mu-tolerance", ocs2::InteriorPointSettings{}.muTolerance, "",
                    "interior point: stop when s'z/m < this * max(1, |z|) (with --box)");
+  parser.addFlag("cold-start",
+                 "interior point: start at w = 0 instead of the unconstrained optimum");
   parser.addInt("repeats", 200, "", "timed solves");
   parser.addInt("warmup", 20, "", "untimed solves before timing");
   parser.addInt("seed", 1, "", "random seed of the problem");
@@ -113,6 +115,7 @@ int runBenchQp(const std::vector<std::string>& args) {
   ocs2::RiccatiSolver riccati(dims);
   ocs2::InteriorPointSettings ipmSettings;
   ipmSettings.muTolerance = parser.getDouble("mu-tolerance");
+  ipmSettings.coldStart = parser.getFlag("cold-start");
   if (!(ipmSettings.muTolerance > 0.0)) {
     throw pmpc::cli::UsageError("--mu-tolerance must be > 0");
   }
@@ -198,6 +201,7 @@ int runBenchQp(const std::vector<std::string>& args) {
   result["neq"] = neq;
   result["box"] = box;
   result["mu_tolerance"] = ipmSettings.muTolerance;
+  result["cold_start"] = ipmSettings.coldStart;
   result["solver"] = box > 0 ? "riccati_interior_point" : "riccati";
   pmpc::cli::printResult(result);
   return 0;

@@ -23,6 +23,11 @@ struct InteriorPointSettings {
   /// A few nearly degenerate rows (slack and multiplier both ~0) otherwise hold the last
   /// iterations at ~20x decrease of s'z each.
   bool activeSetCompletion = true;
+  /// Start at w = 0, lambda = 0 (s = max(c, 1), z = 1) instead of the unconstrained optimum: one
+  /// Riccati solve fewer; the linear residuals of the infeasible start vanish as (1 - alpha).
+  /// Off by default: on a random problem with general state-input rows it made a Newton
+  /// system's R + B'PB lose definiteness (not investigated yet); box rows are fine.
+  bool coldStart = false;
   scalar_t completionMu = 1e-7;
 };
 
