@@ -8,7 +8,6 @@
 #include <Eigen/Dense>
 
 #include "perceptive_mpc/locomotion/foot_kinematics.h"
-#include "perceptive_mpc/locomotion/foothold_hip_height.h"
 #include "perceptive_mpc/locomotion/switched_model_state.h"
 #include "perceptive_mpc/model/euler_zyx.h"
 #include "perceptive_mpc/model/kinematics.h"
@@ -230,17 +229,15 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
   const double scheduleEnd =
       std::max(tf, modes.eventTimes.empty() ? tf : modes.eventTimes.back()) + 0.5;
 
-  // Hip in world at time t: base pose extrapolated; height never below the measured base where
-  // the terrain under the nominal foothold is out of reach (a nominal foothold on the floor of a
-  // gap must not lower the hip with it, or the 1 m deep floor wins (6.13)), over the lower side
-  // of a step down (foothold_hip_height.h).
+  // Hip in world at time t: base pose extrapolated; height never below the measured base (a
+  // nominal foothold on the floor of a gap must not lower the hip with it, or the 1 m deep
+  // floor wins (6.13)).
   auto hipWorldAt = [&](int leg, double t, double nominalZ) {
     const BasePose p = baseAt(t);
     const auto& hip = hipsInBase_[static_cast<std::size_t>(leg)];
-    return Eigen::Vector3d(
-        p.x + std::cos(p.yaw) * hip.x() - std::sin(p.yaw) * hip.y(),
-        p.y + std::sin(p.yaw) * hip.x() + std::cos(p.yaw) * hip.y(),
-        footholdHipHeight(nominalZ, x[S::kPosition + 2], settings_.nominalHeight));
+    return Eigen::Vector3d(p.x + std::cos(p.yaw) * hip.x() - std::sin(p.yaw) * hip.y(),
+                           p.y + std::sin(p.yaw) * hip.x() + std::cos(p.yaw) * hip.y(),
+                           std::max(nominalZ + settings_.nominalHeight, x[S::kPosition + 2]));
   };
   // Stance [touchdown, liftoff] of the foothold to choose; `before`: the same stance as the
   // previous update placed it (null: new in the horizon).
