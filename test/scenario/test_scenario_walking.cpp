@@ -120,12 +120,19 @@ TEST(ScenarioWalking, SteppingStonesSeed3) {
   expectPass(walk("stepping_stones", 3, 2.0));
 }
 
-// DISABLED: with the step-down footholds (foothold_hip_height.h) no fall: goal reached at 8.25 s
-// (3.25 m), 64 steps, 0 failed MPC updates, knee penetration 13 mm, but 2 missteps: RF (5.49 s)
-// and RH (7.43 s) touch the far top edge of the box while swinging down (feet 5-9 cm behind
-// their swing references, a foothold flip-flopping between the box top and the floor in the
-// first half of the RH swing). Session-4 start: fell (tilt) 7.19 s at 2.01 m on the far edge,
-// every foothold kept on the box. The step-up passes in both.
+// Perception in the loop, the whole course (5.675 m, then stop on the last stone): seed 0 passes
+// at 395ade1 (5.76 m, 164 steps, 0 missteps; seeds 4, 5, 7, 8 pass as well, 1, 2, 6, 9 cross with
+// 1-3 missteps off the true stone face inside their planned polygons, 3 falls at 14.5 s).
+TEST(ScenarioWalking, SteppingStonesSeed0FullCourse) {
+  PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
+  expectPass(walk("stepping_stones", 0, 0.0));
+}
+
+// DISABLED: fell (tilt) 7.19 s at 2.01 m on the far edge, every foothold kept on the box (the hip
+// of the reach check of (6.13) at the measured base height, 0.31 m beyond the leg over the floor).
+// The step-down footholds of 127f565 (reverted in 395ade1: they broke the 2 s box plan test) gave
+// no fall, goal reached at 8.25 s (3.25 m), but 2 missteps: RF (5.49 s) and RH (7.43 s) touch the
+// far top edge of the box while swinging down. The step-up passes.
 TEST(ScenarioWalking, DISABLED_BoxUpAndDown) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
   expectPass(walk("box", 0, 0.0));
