@@ -125,6 +125,7 @@ void InteriorPointSolver::resize(const OcpQpDims& dims, InteriorPointSettings se
     totalRows_ += dims.nc[k];
   }
   lastCompletionSet_.assign(totalRows_, 0);
+  activeSet_.assign(totalRows_, 0);
 }
 
 void InteriorPointSolver::classifyRows(const OcpQp& qp) {
@@ -240,6 +241,7 @@ QpStatus InteriorPointSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {
   }
   bool residualsRecomputed = true;
   completionTried_ = false;
+  scalar_t nextCompletionMu = std::numeric_limits<scalar_t>::infinity();
   const scalar_t m = static_cast<scalar_t>(totalRows_);
   scalar_t dataScale = 1.0;
   for (int k = 0; k <= N; ++k) {
@@ -286,7 +288,7 @@ QpStatus InteriorPointSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {
       return status;
     }
     if (settings_.activeSetCompletion && boxOnly_ &&
-        mu < settings_.completionMu * multiplierScale) {
+        mu < settings_.completionMu * multiplierScale && mu < nextCompletionMu) {
       const bool done = tryActiveSetCompletion(qp, sol, settings_.tolerance * scale,
                                                settings_.muTolerance * multiplierScale);
       clock.lap(&InteriorPointProfile::completionMs);
@@ -294,6 +296,9 @@ QpStatus InteriorPointSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {
         status.iterations = iter;
         return status;
       }
+      // A failed attempt costs up to 1 + completionCorrections Riccati solves: the next one
+      // waits until the iterate is two orders of magnitude closer to the optimum.
+      nextCompletionMu = settings_.completionRetryFactor * mu;
     }
     InteriorPointIterationLog log;
     log.mu = mu;
@@ -451,8 +456,8 @@ void InteriorPointSolver::computeResiduals(const OcpQp& qp, const OcpQpSolution&
 
 bool InteriorPointSolver::tryActiveSetCompletion(const OcpQp& qp, OcpQpSolution& sol,
                                                  scalar_t tolerance, scalar_t muTarget) {
-  // Guess: a row is active if its multiplier exceeds its slack. An active set that failed once
-  // is not tried again.
+  // Guess: a row is active if its multiplier exceeds its slack. A guess that failed once is not
+  // tried again.
   const int N = dims_.horizon();
   bool changed = !completionTried_;
   int row = 0;
@@ -467,41 +472,25 @@ bool InteriorPointSolver::tryActiveSetCompletion(const OcpQp& qp, OcpQpSolution&
     return false;
   }
   completionTried_ = true;
-  // The QP itself with the active rows a u_j + c_i >= 0 as penalties rho/2 (a u_j + c_i)^2:
-  // rho = 1e13 (relative to R_jj) keeps the violation at ~|gradient|/rho, far below the
-  // tolerances, while the Cholesky pivot of u_j only grows (its coupling to the rest shrinks).
-  row = 0;
-  for (int k = 0; k <= N; ++k) {
-    const OcpQpStage& st = qp.stages[k];
-    rhs_.q[k] = st.q;
-    if (k < N) {
-      rhs_.r[k] = st.r;
-      rhs_.b[k] = st.b;
-    }
-    if (dims_.nc[k] == 0) {
-      row += dims_.nc[k];
-      continue;
-    }
-    vector_t& d = terms_.inputDiagonal[k];
-    d.setZero();
-    for (int i = 0; i < dims_.nc[k]; ++i, ++row) {
-      if (!lastCompletionSet_[row]) {
-        continue;
-      }
-      const int j = boxIndex_[k][i];
-      const scalar_t a = st.Cu(i, j);
-      const scalar_t rho = 1e13 * std::max(1.0, std::abs(st.R(j, j))) / (a * a);
-      d[j] += rho * a * a;
-      rhs_.r[k][j] += rho * a * st.c[i];
-    }
-  }
-  rhs_.x0 = qp.x0;
   if (profile_) {
     ++profile_->completionAttempts;
   }
-  const QpStatus status = riccati_.solve(qp, terms_, rhs_, completion_);
-  if (!status.success) {
-    return false;
+  activeSet_ = lastCompletionSet_;
+  // Primal-dual active-set corrections (Hintermueller, Ito, Kunisch 2002): an imposed row whose
+  // multiplier comes out negative is released, a free row that comes out violated is imposed,
+  // until the set no longer changes. Early in the interior point the guess z > s still holds a
+  // few rows whose slack and multiplier are both small; a correction or two fix them for the
+  // price of one Riccati solve each, instead of several interior-point iterations.
+  for (int pass = 0;; ++pass) {
+    if (!solveWithActiveSet(qp)) {
+      return false;
+    }
+    if (!correctActiveSet(qp, 0.1 * tolerance)) {
+      break;
+    }
+    if (pass == settings_.completionCorrections) {
+      return false;
+    }
   }
   // Multipliers from stationarity in u: with z = 0 the residual rdu is the input gradient g, and
   // an active row i on input j makes g_j - a z_i = 0.
@@ -523,7 +512,7 @@ bool InteriorPointSolver::tryActiveSetCompletion(const OcpQp& qp, OcpQpSolution&
       const scalar_t a = st.Cu(i, j);
       const scalar_t value = completionRes_.rp[k][i];  // row value (s = 0)
       scalar_t z = 0.0;
-      if (lastCompletionSet_[row]) {
+      if (activeSet_[row]) {
         z = completionRes_.rdu[k][j] / a;
         dualFeasible = dualFeasible && z > -tolerance;
         z = std::max(z, 0.0);
@@ -545,6 +534,72 @@ bool InteriorPointSolver::tryActiveSetCompletion(const OcpQp& qp, OcpQpSolution&
     profile_->completed = true;
   }
   return true;
+}
+
+bool InteriorPointSolver::solveWithActiveSet(const OcpQp& qp) {
+  // The QP itself with the active rows a u_j + c_i >= 0 as penalties rho/2 (a u_j + c_i)^2:
+  // rho = 1e13 (relative to R_jj) keeps the violation at ~|gradient|/rho, far below the
+  // tolerances, while the Cholesky pivot of u_j only grows (its coupling to the rest shrinks).
+  const int N = dims_.horizon();
+  int row = 0;
+  for (int k = 0; k <= N; ++k) {
+    const OcpQpStage& st = qp.stages[k];
+    rhs_.q[k] = st.q;
+    if (k < N) {
+      rhs_.r[k] = st.r;
+      rhs_.b[k] = st.b;
+    }
+    if (dims_.nc[k] == 0) {
+      continue;
+    }
+    vector_t& d = terms_.inputDiagonal[k];
+    d.setZero();
+    for (int i = 0; i < dims_.nc[k]; ++i, ++row) {
+      if (!activeSet_[row]) {
+        continue;
+      }
+      const int j = boxIndex_[k][i];
+      const scalar_t a = st.Cu(i, j);
+      const scalar_t rho = 1e13 * std::max(1.0, std::abs(st.R(j, j))) / (a * a);
+      d[j] += rho * a * a;
+      rhs_.r[k][j] += rho * a * st.c[i];
+    }
+  }
+  rhs_.x0 = qp.x0;
+  if (profile_) {
+    ++profile_->completionSolves;
+  }
+  return riccati_.solve(qp, terms_, rhs_, completion_).success;
+}
+
+bool InteriorPointSolver::correctActiveSet(const OcpQp& qp, scalar_t margin) {
+  // Imposed row i on input j: multiplier z_i = g_j / a from stationarity in u without row
+  // multipliers, g_j = R_j. u + S_j. x + r_j + B_.j' lambda+ (only these entries, not the whole
+  // residual). Free row: its value. The margin keeps rows at round-off level (degenerate: slack
+  // and multiplier both zero) where they are, so that they cannot make the set cycle.
+  const int N = dims_.horizon();
+  bool changed = false;
+  int row = 0;
+  for (int k = 0; k < N; ++k) {
+    const OcpQpStage& st = qp.stages[k];
+    const vector_t& u = completion_.u[k];
+    for (int i = 0; i < dims_.nc[k]; ++i, ++row) {
+      const int j = boxIndex_[k][i];
+      const scalar_t a = st.Cu(i, j);
+      if (activeSet_[row]) {
+        const scalar_t g = st.R.col(j).dot(u) + st.S.row(j).dot(completion_.x[k]) + st.r[j] +
+                           st.B.col(j).dot(completion_.lambda[k + 1]);
+        if (g / a < -margin) {
+          activeSet_[row] = 0;
+          changed = true;
+        }
+      } else if (a * u[j] + st.c[i] < -margin) {
+        activeSet_[row] = 1;
+        changed = true;
+      }
+    }
+  }
+  return changed;
 }
 
 void InteriorPointSolver::setupNewtonRhs(const OcpQp& qp, const OcpQpSolution& sol) {

@@ -33,6 +33,7 @@ nlohmann::json profileJson(const ocs2::InteriorPointProfile& p) {
   j["step_cpu_ms"] = p.stepMs;
   j["completion_cpu_ms"] = p.completionMs;
   j["completion_attempts"] = p.completionAttempts;
+  j["completion_solves"] = p.completionSolves;
   j["completed_by_active_set"] = p.completed;
   j["total_cpu_ms"] = p.totalMs;
   j["residual_evaluations"] = p.residualEvaluations;

@@ -270,26 +270,39 @@ TEST(InteriorPointSolver, ResidualsUpdatedByOneMinusAlphaEqualRecomputedResidual
   }
 }
 
-// The bench's problem class (random time-varying dynamics, all inputs boxed) at a smaller size.
-// Without the completion (the interior point alone, as in session 3 up to the (1 - alpha)
-// residual updates) it takes 11 iterations here; with it, no more may be needed, and both
-// solutions must be the optimum of the active-set oracle.
-TEST(InteriorPointSolver, ActiveSetCompletionNeedsNoMoreIterationsAndMatchesOracle) {
+// The bench's problem class at a smaller size. Without the completion (the interior point alone, as
+// in session 3 up to the (1 - alpha) residual updates) it takes 11 iterations here; with it, no
+// more may be needed, and both solutions must be the optimum of the active-set oracle.
+namespace {
+/// The bench's problem class (random time-varying dynamics, every input boxed to [-0.5, 0.5])
+/// at N 40, nx 24, nu 12.
+OcpQp fullyBoxedBenchClassQp() {
   std::mt19937 rng(3);
   const int N = 40, nx = 24, nu = 12;
   OcpQpDims dims = OcpQpDims::uniform(N, nx, nu, 2 * nu);
   dims.nc[N] = 0;
-  const OcpQp qp = makeRandomOcpQp(dims, rng, nu, 0.5);
+  return makeRandomOcpQp(dims, rng, nu, 0.5);
+}
+
+/// Interior-point solve with `settings` and a profile attached.
+QpStatus profiledSolve(const OcpQp& qp, const InteriorPointSettings& settings,
+                       InteriorPointProfile& profile, OcpQpSolution& sol) {
+  InteriorPointSolver solver(qp.dims(), settings);
+  solver.setProfile(&profile);
+  sol.resize(qp.dims());
+  return solver.solve(qp, sol);
+}
+}  // namespace
+
+TEST(InteriorPointSolver, ActiveSetCompletionNeedsNoMoreIterationsAndMatchesOracle) {
+  const OcpQp qp = fullyBoxedBenchClassQp();
   int iterations[2] = {0, 0};
   for (const bool completion : {false, true}) {
     InteriorPointSettings settings;
     settings.activeSetCompletion = completion;
-    InteriorPointSolver solver(dims, settings);
     InteriorPointProfile profile;
-    solver.setProfile(&profile);
     OcpQpSolution sol;
-    sol.resize(dims);
-    const QpStatus status = solver.solve(qp, sol);
+    const QpStatus status = profiledSolve(qp, settings, profile, sol);
     ASSERT_TRUE(status.success) << status.message;
     iterations[completion ? 1 : 0] = status.iterations;
     std::cout << "completion " << completion << ": iterations " << status.iterations
@@ -320,4 +333,34 @@ TEST(InteriorPointSolver, ColdStartMatchesActiveSetOracleWithBoxRows) {
   ASSERT_TRUE(status.success) << status.message;
   std::cout << "cold start iterations " << status.iterations << "\n";
   checkAgainstActiveSetOracle(box, sol);
+}
+
+// Primal-dual active-set corrections of the completion: a guess taken at the first iteration
+// (the unconstrained optimum, many rows wrong) is repaired by releasing imposed rows with negative
+// multipliers and imposing violated free rows; with no corrections allowed the same early guess
+// fails, the interior point continues from its untouched iterate and retries later. Every result
+// must be the optimum of the active-set oracle.
+TEST(InteriorPointSolver, ActiveSetCorrectionsRepairAnEarlyGuessAndMatchOracle) {
+  const OcpQp qp = fullyBoxedBenchClassQp();
+  for (const int corrections : {20, 0}) {
+    InteriorPointSettings settings;
+    settings.completionMu = 1e3;  // attempt at the first iteration
+    settings.completionCorrections = corrections;
+    InteriorPointProfile profile;
+    OcpQpSolution sol;
+    const QpStatus status = profiledSolve(qp, settings, profile, sol);
+    ASSERT_TRUE(status.success) << status.message;
+    std::cout << "corrections " << corrections << ": iterations " << status.iterations
+              << ", completion attempts " << profile.completionAttempts << ", solves "
+              << profile.completionSolves << ", completed " << profile.completed << "\n";
+    if (corrections > 0) {
+      EXPECT_TRUE(profile.completed);
+      EXPECT_EQ(status.iterations, 1) << "the first attempt must succeed";
+      EXPECT_GT(profile.completionSolves, 1) << "the first guess needed no correction";
+    } else {
+      EXPECT_GT(profile.completionAttempts, 1) << "an uncorrected first guess was right";
+      EXPECT_EQ(profile.completionSolves, profile.completionAttempts);
+    }
+    checkAgainstActiveSetOracle(qp, sol);
+  }
 }

@@ -29,7 +29,8 @@ struct InteriorPointProfile {
   double totalMs = 0.0;
   int residualEvaluations = 0;
   int completionAttempts = 0;
-  bool completed = false;  ///< the solution is the active-set completion's
+  int completionSolves = 0;  ///< Riccati solves of the completion (attempts + corrections)
+  bool completed = false;    ///< the solution is the active-set completion's
   std::vector<InteriorPointIterationLog> iterations;
   void clear() { *this = InteriorPointProfile(); }
 };

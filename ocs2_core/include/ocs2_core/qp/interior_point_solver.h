@@ -17,18 +17,26 @@ struct InteriorPointSettings {
   scalar_t muTolerance = 1e-12;
   scalar_t fractionToBoundary = 0.995;
   /// Active-set completion (stages whose rows are all input bounds): once s'z/m is below
-  /// completionMu * max(1, |z|), rows with z > s are imposed as equalities in one Riccati solve of
-  /// the QP itself; its multipliers follow from stationarity. The result is returned if it meets
-  /// every KKT tolerance (else the interior point continues; an active set is tried only once).
-  /// A few nearly degenerate rows (slack and multiplier both ~0) otherwise hold the last
-  /// iterations at ~20x decrease of s'z each.
+  /// completionMu * max(1, |z|), rows with z > s are imposed as equalities in a Riccati solve of
+  /// the QP itself (multipliers from stationarity), corrected by primal-dual active-set steps
+  /// (at most completionCorrections more solves). The result is returned if it meets every KKT
+  /// tolerance, else the interior point continues and tries again once s'z/m has dropped below
+  /// completionRetryFactor times its value at the failed attempt (a guess that failed is never
+  /// tried twice). On the bench problem (N 67, nx 48, nu 24, all inputs boxed) the guess after
+  /// three iterations (s'z/m ~ 4e-3, ~70 of ~440 rows wrong) needs 2 corrections: 3 solves
+  /// instead of 5 more interior-point iterations, the last of which crawl at ~20x decrease of
+  /// s'z each (nearly degenerate rows: slack and multiplier both ~1e-3).
   bool activeSetCompletion = true;
+  scalar_t completionMu = 1e-2;
+  /// Primal-dual active-set corrections per completion attempt (release imposed rows with a
+  /// negative multiplier, impose violated free rows, solve again): one Riccati solve each.
+  int completionCorrections = 3;
+  scalar_t completionRetryFactor = 1e-2;
   /// Start at w = 0, lambda = 0 (s = max(c, 1), z = 1) instead of the unconstrained optimum: one
   /// Riccati solve fewer; the linear residuals of the infeasible start vanish as (1 - alpha).
   /// Off by default: on a random problem with general state-input rows it made a Newton
   /// system's R + B'PB lose definiteness (not investigated yet); box rows are fine.
   bool coldStart = false;
-  scalar_t completionMu = 1e-7;
 };
 
 /// Linear KKT residuals of an interior-point iterate: rdx = Qx + S'u + q + A'lambda+ - lambda -
@@ -95,6 +103,10 @@ class InteriorPointSolver {
   /// meets the tolerances.
   bool tryActiveSetCompletion(const OcpQp& qp, OcpQpSolution& sol, scalar_t tolerance,
                               scalar_t muTarget);
+  /// Riccati solve of the QP with the rows of activeSet_ imposed, into completion_.
+  bool solveWithActiveSet(const OcpQp& qp);
+  /// One primal-dual active-set update of activeSet_ from completion_; true if it changed.
+  bool correctActiveSet(const OcpQp& qp, scalar_t margin);
   /// Right-hand side of the Newton system for the current rc_ into rhs_.
   void setupNewtonRhs(const OcpQp& qp, const OcpQpSolution& sol);
   /// ds_, dz_ from the Newton step in step_.
@@ -115,7 +127,8 @@ class InteriorPointSolver {
   std::vector<vector_t> w_, ds_, dz_, dsAff_, dzAff_, y_, rc_;
   InteriorPointResiduals res_, completionRes_;
   OcpQpSolution completion_;             ///< candidate of the active-set completion
-  std::vector<char> lastCompletionSet_;  ///< active set of the last completion attempt
+  std::vector<char> lastCompletionSet_;  ///< initial guess of the last completion attempt
+  std::vector<char> activeSet_;          ///< rows imposed by the current completion solve
   bool completionTried_ = false;
   bool boxOnly_ = false;                    ///< every stage with rows has box rows only
   std::vector<std::vector<int>> boxIndex_;  ///< per stage/row: input index for box rows, -1 else
