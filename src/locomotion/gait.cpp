@@ -104,8 +104,15 @@ Gait makeGait(const std::string& name) {
   if (name == "static_walk") {  // one swing at a time, duty 0.8: always three feet down
     return gaitFromLegStances(name, 1.6, {{0.45, 0.8}, {0.95, 0.8}, {0.2, 0.8}, {0.7, 0.8}});
   }
-  if (name == "gallop") {  // transverse gallop: LH, RH, LF, RF footfalls, duty 0.4
-    return gaitFromLegStances(name, 0.6, {{0.5, 0.4}, {0.6, 0.4}, {0.0, 0.4}, {0.1, 0.4}});
+  if (name == "gallop") {
+    // Transverse gallop footfall order LH, RH, LF, RF (LH -> RH 0.15, RH -> LF 0.25, LF -> RF
+    // 0.15 of the cycle), the slow form with duty 0.6: hind and fore stances overlap, so the
+    // pair-only (bound-like) phases last 0.25 cycle = 0.125 s each. The session-4 pattern (duty
+    // 0.4, 0.6 s, hind pair on [0, 0.5), fore pair on [0.5, 1)) was a bound: 0.3 s on one pair,
+    // the base pitched to 0.6 rad and fell 0.7 s after the start, which lifted three feet at once
+    // (LH alone at phase 0). The cycle starts on the 0.05-cycle four-foot stance, so switching in
+    // from stance and back to stance at a cycle boundary never cuts a swing.
+    return gaitFromLegStances(name, 0.5, {{0.85, 0.6}, {0.0, 0.6}, {0.45, 0.6}, {0.6, 0.6}});
   }
   std::string known;
   for (const auto& n : gaitNames())

@@ -304,6 +304,17 @@ TEST(ScenarioDefinition, DefaultsCommandsAndBadOptions) {
   EXPECT_EQ(flat.commandAt(21.0, 20.5).gait, "trot");
   EXPECT_EQ(flat.commandAt(21.6, 20.5).gait, "stance");
 
+  // The static walk goes at the thesis' 0.2 m/s unless told otherwise (kStaticWalkSpeed).
+  options.gait = "static_walk";
+  EXPECT_DOUBLE_EQ(makeScenario(options).speed, 0.2);
+  EXPECT_DOUBLE_EQ(makeScenario(options).goalDistance, 10.0);
+  options.speed = 0.3;
+  EXPECT_DOUBLE_EQ(makeScenario(options).speed, 0.3);
+  options.speed = NAN;
+  options.gait = "gallop";
+  EXPECT_DOUBLE_EQ(makeScenario(options).speed, 0.5);
+  options.gait = "";
+
   options.name = "stepping_stones";
   options.seed = 3;
   const ScenarioSpec stones = makeScenario(options);

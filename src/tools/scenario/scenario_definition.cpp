@@ -188,6 +188,13 @@ ScenarioSpec makeScenario(const ScenarioOptions& options) {
   }
   spec.walking = name != "stand";
   spec.gait = options.gait.empty() ? defaultGait : options.gait;
+  if (spec.gait == "static_walk") {
+    // The thesis walks the static walk at 0.2 m/s (6.7.2.4, stairs). At the scenarios' 0.5 m/s its
+    // 1.28 s stance carries each foot 0.64 m past its hip and its 0.32 s swings must cover 0.8 m
+    // (2.5 m/s on average): the swing feet fell 0.2 m behind their references and the robot fell
+    // after 1.5 m.
+    defaultSpeed = std::min(defaultSpeed, kStaticWalkSpeed);
+  }
   spec.speed = orDefault(options.speed, spec.walking ? defaultSpeed : 0.0);
   spec.ground = options.ground.empty() ? defaultGround : options.ground;
   spec.goalDistance = orDefault(options.goalDistance, defaultGoal);

@@ -19,6 +19,9 @@ namespace pmpc::scenario {
 /// cameras must see the first row of stones (scenario_definition.cpp).
 constexpr double kSteppingStonesPlatformLength = 2.0;
 
+/// Default forward speed of the static walk in every scenario (thesis 6.7.2.4) [m/s].
+constexpr double kStaticWalkSpeed = 0.2;
+
 /// What the user may override (NaN / empty / 0 = the scenario's default).
 struct ScenarioOptions {
   std::string name;
