@@ -193,7 +193,7 @@ void InteriorPointSolver::buildHessianTerms(const OcpQp& qp, const OcpQpSolution
 
 QpStatus InteriorPointSolver::initialize(const OcpQp& qp, OcpQpSolution& sol) {
   QpStatus status;
-  if (settings_.coldStart) {
+  if (settings_.coldStart || (settings_.coldStartBoxRows && boxOnly_)) {
     // w = 0, lambda = 0: the first Newton system transposes and caches the dynamics.
     riccati_.setDynamicsUnchanged(false);
     for (int k = 0; k <= dims_.horizon(); ++k) {

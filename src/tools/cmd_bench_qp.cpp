@@ -63,7 +63,10 @@ int runBenchQp(const std::vector<std::string>& args) {
   parser.addDouble("mu-tolerance", ocs2::InteriorPointSettings{}.muTolerance, "",
                    "interior point: stop when s'z/m < this * max(1, |z|) (with --box)");
   parser.addFlag("cold-start",
-                 "interior point: start at w = 0 instead of the unconstrained optimum");
+                 "interior point: start at w = 0 instead of the unconstrained optimum (the "
+                 "default for problems with box rows only, as here)");
+  parser.addFlag("warm-start",
+                 "interior point: start at the unconstrained optimum even with box rows only");
   parser.addInt("repeats", 200, "", "timed solves");
   parser.addInt("warmup", 20, "", "untimed solves before timing");
   parser.addInt("seed", 1, "", "random seed of the problem");
@@ -117,6 +120,10 @@ int runBenchQp(const std::vector<std::string>& args) {
   ocs2::InteriorPointSettings ipmSettings;
   ipmSettings.muTolerance = parser.getDouble("mu-tolerance");
   ipmSettings.coldStart = parser.getFlag("cold-start");
+  ipmSettings.coldStartBoxRows = !parser.getFlag("warm-start");
+  if (ipmSettings.coldStart && !ipmSettings.coldStartBoxRows) {
+    throw pmpc::cli::UsageError("--cold-start and --warm-start exclude each other");
+  }
   if (!(ipmSettings.muTolerance > 0.0)) {
     throw pmpc::cli::UsageError("--mu-tolerance must be > 0");
   }
@@ -202,7 +209,7 @@ int runBenchQp(const std::vector<std::string>& args) {
   result["neq"] = neq;
   result["box"] = box;
   result["mu_tolerance"] = ipmSettings.muTolerance;
-  result["cold_start"] = ipmSettings.coldStart;
+  result["cold_start"] = ipmSettings.coldStart || ipmSettings.coldStartBoxRows;
   result["solver"] = box > 0 ? "riccati_interior_point" : "riccati";
   pmpc::cli::printResult(result);
   return 0;

@@ -314,25 +314,28 @@ TEST(InteriorPointSolver, ActiveSetCompletionNeedsNoMoreIterationsAndMatchesOrac
   EXPECT_LE(iterations[0], 11);
 }
 
-// Cold start (w = 0, lambda = 0, dynamics infeasible), box rows: the (1 - alpha) residual updates
-// carry the initial-state and dynamics residuals to zero, and the active-set completion returns
-// the oracle's optimum. (On the general-row problem of the test above a cold start fails: a
-// Newton system's R + B'PB loses definiteness; the option stays off by default.)
-TEST(InteriorPointSolver, ColdStartMatchesActiveSetOracleWithBoxRows) {
+// Cold start (w = 0, lambda = 0, dynamics infeasible; the default with box rows only) and warm
+// start (the unconstrained optimum), box rows: the (1 - alpha) residual updates carry the
+// initial-state and dynamics residuals of the cold start to zero, and both return the oracle's
+// optimum. (On the general-row problem of the residual test above a cold start fails: see
+// InteriorPointSettings::coldStart.)
+TEST(InteriorPointSolver, ColdAndWarmStartMatchActiveSetOracleWithBoxRows) {
   std::mt19937 rng(17);
   const int N = 20, nx = 12, nu = 6;
   OcpQpDims dims = OcpQpDims::uniform(N, nx, nu, 2 * nu);
   dims.nc[N] = 0;
   const OcpQp box = makeRandomOcpQp(dims, rng, nu, 0.3);
-  InteriorPointSettings settings;
-  settings.coldStart = true;
-  InteriorPointSolver solver(dims, settings);
-  OcpQpSolution sol;
-  sol.resize(dims);
-  const QpStatus status = solver.solve(box, sol);
-  ASSERT_TRUE(status.success) << status.message;
-  std::cout << "cold start iterations " << status.iterations << "\n";
-  checkAgainstActiveSetOracle(box, sol);
+  for (const bool cold : {true, false}) {
+    InteriorPointSettings settings;
+    settings.coldStartBoxRows = cold;
+    InteriorPointSolver solver(dims, settings);
+    OcpQpSolution sol;
+    sol.resize(dims);
+    const QpStatus status = solver.solve(box, sol);
+    ASSERT_TRUE(status.success) << status.message;
+    std::cout << (cold ? "cold" : "warm") << " start iterations " << status.iterations << "\n";
+    checkAgainstActiveSetOracle(box, sol);
+  }
 }
 
 // Primal-dual active-set corrections of the completion: a guess taken at the first iteration

@@ -34,9 +34,14 @@ struct InteriorPointSettings {
   scalar_t completionRetryFactor = 1e-2;
   /// Start at w = 0, lambda = 0 (s = max(c, 1), z = 1) instead of the unconstrained optimum: one
   /// Riccati solve fewer; the linear residuals of the infeasible start vanish as (1 - alpha).
-  /// Off by default: on a random problem with general state-input rows it made a Newton
-  /// system's R + B'PB lose definiteness (not investigated yet); box rows are fine.
+  /// coldStart: every problem; coldStartBoxRows: problems whose rows are all input bounds.
+  /// Not the default with general rows: on the random general-row problem of the tests the cold
+  /// start ends at s'z/m = 2.4e-12, just above the tolerance (warm: 2.2e-10 -> converged), and
+  /// the extra iteration has W = z/s ~ 1e16. Its C'WC = G G' (rank 4 on an 18 x 18 stage Hessian)
+  /// swamps the O(1) entries, so their information is lost to round-off and R + B'PB fails the
+  /// Cholesky. Box rows only add W to the diagonal of R, whose Cholesky is stable for any W.
   bool coldStart = false;
+  bool coldStartBoxRows = true;
 };
 
 /// Linear KKT residuals of an interior-point iterate: rdx = Qx + S'u + q + A'lambda+ - lambda -
