@@ -45,6 +45,14 @@ collision:
   mu: 2.5
   delta: 0.005
 
+# SQP real-time iteration (ocs2_core). theta_metric: constraint violation of the filter line
+# search, "thesis" = (6.36) dt ||[F; G]||_2, "ocs2" = sqrt(sum_k dt_k ||[F_k; G_k]||^2) (OCS2's,
+# 8.2x larger at dt = 15 ms). warm_start_initializer: mode-aware warm start of the nodes whose
+# contact mode changed or that entered the horizon (locomotion_initializer.h).
+real_time_iteration:
+  theta_metric: ocs2
+  warm_start_initializer: false
+
 swing_kp: 3.0                # [1/s] normal-direction swing velocity tracking (6.25 ff.)
 
 # Diagonal tracking weights W_B, W_i of (6.16), [x, y, z] (or per-joint HAA, HFE, KFE) each;

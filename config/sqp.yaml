@@ -27,6 +27,8 @@ line_search:
   gamma_phi: 1.0e-6
   gamma_theta: 1.0e-6
   gamma_alpha: 0.5
+  # theta: "thesis" = (6.36) dt ||[F; G]||_2 or "ocs2" = sqrt(sum_k dt_k ||[F_k; G_k]||^2).
+  theta_metric: ocs2
 
 # Interior point for hard stage-wise inequalities.
 interior_point:

@@ -70,6 +70,20 @@ std::string toString(SqpStatus status) {
   return "?";
 }
 
+std::string toString(ConstraintMetric metric) {
+  return metric == ConstraintMetric::Thesis ? "thesis" : "ocs2";
+}
+
+ConstraintMetric constraintMetricFromString(const std::string& text) {
+  if (text == "thesis") {
+    return ConstraintMetric::Thesis;
+  }
+  if (text == "ocs2") {
+    return ConstraintMetric::Ocs2;
+  }
+  throw std::invalid_argument("constraint metric '" + text + "': expected thesis or ocs2");
+}
+
 SqpSolver::SqpSolver(std::shared_ptr<const OptimalControlProblem> problem, SqpSettings settings)
     : problem_(std::move(problem)), settings_(settings), pool_(std::max(1, settings.numThreads)) {
   if (!problem_) {
@@ -110,7 +124,7 @@ const vector_t& SqpSolver::valueGradient0() const {
 }
 
 scalar_t SqpSolver::nodeWeight(int k) const {
-  // (6.36) scales the violation by dt; a jump transition has no duration: nominal dt.
+  // OCS2's metric weights node k by its interval; a jump transition has no duration: nominal dt.
   return grid_[k].preEvent ? settings_.dt : grid_[k + 1].time - grid_[k].time;
 }
 
@@ -408,17 +422,19 @@ scalar_t SqpSolver::dualResidual() {
 MeritPoint SqpSolver::sumMerit(const vector_t& initialDefect) const {
   // Reductions in node order: identical results for any thread count.
   const int N = static_cast<int>(grid_.size()) - 1;
+  const bool thesis = settings_.constraintMetric == ConstraintMetric::Thesis;
   MeritPoint merit;
-  scalar_t violationSq = settings_.dt * initialDefect.squaredNorm();
+  // Hard-inequality violations min(0, c) count like the equalities.
+  scalar_t violationSq = (thesis ? 1.0 : settings_.dt) * initialDefect.squaredNorm();
   for (int k = 0; k <= N; ++k) {
     merit.cost += nodeCost_[k];
     if (k < N) {
-      violationSq += nodeWeight(k) * (nodeDefectSq_[k] + nodeEqualitySq_[k] + nodeInequalitySq_[k]);
+      const scalar_t nodeSq = nodeDefectSq_[k] + nodeEqualitySq_[k] + nodeInequalitySq_[k];
+      violationSq += thesis ? nodeSq : nodeWeight(k) * nodeSq;
     }
   }
-  // theta = sqrt(sum_k dt_k ||[F_k; G_k; min(0, H_k)]||^2): (6.36) for a grid with varying dt,
-  // with the violation of the hard inequalities counted like the equalities.
-  merit.theta = std::sqrt(violationSq);
+  // Thesis (6.36): dt ||[F; G]||_2. OCS2: sqrt(sum_k dt_k ||[F_k; G_k]||^2).
+  merit.theta = thesis ? settings_.dt * std::sqrt(violationSq) : std::sqrt(violationSq);
   return merit;
 }
 

@@ -61,6 +61,13 @@ LocomotionSettings loadLocomotionSettings(const std::string& filePath) {
   }
   s.swingKp = root.getDouble("swing_kp", {0.0, 100.0});
   {
+    const config::ConfigNode n = root.child("real_time_iteration");
+    s.thetaMetric =
+        ocs2::constraintMetricFromString(n.getChoice("theta_metric", {"thesis", "ocs2"}));
+    s.warmStartInitializer = n.getBool("warm_start_initializer");
+    n.finish();
+  }
+  {
     const config::ConfigNode n = root.child("tracking_weights");
     TrackingWeights& w = s.weights;
     const config::Range nonNegative{0.0, 1e9};

@@ -6,6 +6,7 @@
 #include "perceptive_mpc/locomotion/diagonal_least_squares_cost.h"
 #include "perceptive_mpc/locomotion/joint_limit_barrier_cost.h"
 #include "perceptive_mpc/locomotion/locomotion_constraints.h"
+#include "perceptive_mpc/locomotion/locomotion_initializer.h"
 #include "perceptive_mpc/locomotion/loopshaped_barrier_cost.h"
 #include "perceptive_mpc/locomotion/loopshaped_stage_cost.h"
 #include "perceptive_mpc/locomotion/terminal_lqr.h"
@@ -194,6 +195,9 @@ LocomotionProblem makeLocomotionProblem(std::shared_ptr<const LocomotionModel> r
   p.shaped->terminalCosts.clear();
   p.shaped->terminalCosts.push_back(
       std::make_shared<ShapedTerminalCost>(p.terminalWeight, p.filter.C));
+  if (settings.warmStartInitializer)
+    p.shaped->initializer =
+        std::make_shared<LocomotionInitializer>(robot->totalMass * 9.81, p.filter);
   return p;
 }
 
@@ -218,6 +222,7 @@ LocomotionMpc::LocomotionMpc(std::shared_ptr<const LocomotionModel> robot,
   ocs2::SqpSettings sqp;
   sqp.dt = settings.dt;
   sqp.numThreads = settings.threads;
+  sqp.constraintMetric = settings.thetaMetric;
   ocs2::MpcSettings mpcSettings;
   mpcSettings.horizon = settings.horizon;
   mpc_ = std::make_unique<ocs2::Mpc>(problem_.shaped, sqp, mpcSettings);

@@ -26,6 +26,8 @@ SqpConfig loadSqpConfig(const std::string& path) {
   c.sqp.lineSearch.gammaPhi = ls.getDouble("gamma_phi", Range{0.0, 1.0});
   c.sqp.lineSearch.gammaTheta = ls.getDouble("gamma_theta", Range{0.0, 1.0});
   c.sqp.lineSearch.gammaAlpha = ls.getDouble("gamma_alpha", Range{1e-3, 0.999});
+  c.sqp.constraintMetric =
+      ocs2::constraintMetricFromString(ls.getChoice("theta_metric", {"thesis", "ocs2"}));
   ls.finish();
   const auto ip = root.child("interior_point");
   c.sqp.interiorPoint.maxIterations = ip.getInt("max_iterations", Range{1, 1000});

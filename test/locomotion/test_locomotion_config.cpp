@@ -33,6 +33,9 @@ TEST(LocomotionConfig, ShippedFileHasTheDesignValues) {
   EXPECT_DOUBLE_EQ(s.dt, 0.015);
   EXPECT_FALSE(s.terminalLqr);
   EXPECT_DOUBLE_EQ(s.terrainMaxAge, 1.0);
+  // Real-time iteration: the shipped file keeps the struct defaults.
+  EXPECT_EQ(s.thetaMetric, LocomotionSettings{}.thetaMetric);
+  EXPECT_EQ(s.warmStartInitializer, LocomotionSettings{}.warmStartInitializer);
   // Relaxed-barrier mu/delta of DESIGN.md.
   EXPECT_DOUBLE_EQ(s.frictionMu, 0.1);
   EXPECT_DOUBLE_EQ(s.frictionDelta, 5.0);
@@ -85,5 +88,25 @@ TEST(LocomotionConfig, UnknownKeyAndOutOfRangeAreErrorsNamingTheKey) {
   } catch (const pmpc::config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("tracking_weights.position"), std::string::npos)
         << e.what();
+  }
+}
+
+// real_time_iteration: both settings are read, an unknown metric is an error naming the key.
+TEST(LocomotionConfig, RealTimeIterationSettingsAreRead) {
+  std::string text = shippedText();
+  text = std::regex_replace(text, std::regex("theta_metric: ocs2"), "theta_metric: thesis");
+  text = std::regex_replace(text, std::regex("warm_start_initializer: false"),
+                            "warm_start_initializer: true");
+  const LocomotionSettings s = loadLocomotionSettings(writeTemp(text, "locomotion_rti.yaml"));
+  EXPECT_EQ(s.thetaMetric, ocs2::ConstraintMetric::Thesis);
+  EXPECT_TRUE(s.warmStartInitializer);
+  const std::string bad =
+      writeTemp(std::regex_replace(text, std::regex("theta_metric: thesis"), "theta_metric: l1"),
+                "locomotion_rti_bad.yaml");
+  try {
+    loadLocomotionSettings(bad);
+    FAIL() << "unknown theta metric accepted";
+  } catch (const pmpc::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("theta_metric"), std::string::npos) << e.what();
   }
 }

@@ -27,11 +27,12 @@ struct TrotRun {
 TrotRun trot(double duration, int threads) {
   LocomotionSettings settings;
   settings.threads = threads;
-  LocomotionMpc mpc(robot(), settings, 0.0, makeGait("trot"));
   // Not the default yet: with it the box plan's knees come 4.9 mm into the box (see
-  // locomotion_initializer.h). The solver reads the problem's initializer at every solve.
-  mpc.problem().shaped->initializer =
-      std::make_shared<LocomotionInitializer>(robot()->totalMass * 9.81, mpc.problem().filter);
+  // locomotion_initializer.h).
+  settings.warmStartInitializer = true;
+  LocomotionMpc mpc(robot(), settings, 0.0, makeGait("trot"));
+  EXPECT_TRUE(
+      std::dynamic_pointer_cast<const LocomotionInitializer>(mpc.problem().shaped->initializer));
   TrotRun run;
   PlanRolloutSettings rollout;
   rollout.duration = duration;

@@ -25,6 +25,7 @@ TEST(SqpConfig, ShippedFileHasThesisDefaults) {
   EXPECT_DOUBLE_EQ(c.sqp.lineSearch.gammaPhi, d.lineSearch.gammaPhi);
   EXPECT_DOUBLE_EQ(c.sqp.lineSearch.gammaTheta, d.lineSearch.gammaTheta);
   EXPECT_DOUBLE_EQ(c.sqp.lineSearch.gammaAlpha, d.lineSearch.gammaAlpha);
+  EXPECT_EQ(c.sqp.constraintMetric, d.constraintMetric);
   EXPECT_EQ(c.sqp.interiorPoint.maxIterations, d.interiorPoint.maxIterations);
   EXPECT_DOUBLE_EQ(c.sqp.primalTolerance, d.primalTolerance);
   EXPECT_DOUBLE_EQ(c.sqp.dualTolerance, d.dualTolerance);

@@ -18,7 +18,8 @@ namespace pmpc::locomotion {
 /// its touchdown. The guess then has no force-filter defect and no zero-force violation in
 /// swing. Joint-velocity channels and the base are left as shifted (the solver integrates the
 /// states past the previous end).
-/// Not installed by makeLocomotionProblem yet: set problem.shaped->initializer to use it. On the
+/// Installed by makeLocomotionProblem when LocomotionSettings::warmStartInitializer is set
+/// (config/locomotion.yaml real_time_iteration.warm_start_initializer), off by default: on the
 /// 2 s box plan (LocomotionPlan.BoxKneesClearWithTheCollisionTermOnly) it takes the min knee
 /// clearance from +3.6 mm to -4.9 mm (the collision barrier's delta is 5 mm). On the 4 s flat trot
 /// plan it takes theta at the warm start from median 0.053 / p90 2.9 / max 8.3 to 0.031 / 0.088 /

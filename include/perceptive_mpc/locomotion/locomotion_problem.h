@@ -35,6 +35,11 @@ struct LocomotionSettings {
   double horizon = 1.0;
   double dt = 0.015;
   int threads = 2;
+  /// Constraint metric theta of the SQP filter line search (ocs2::ConstraintMetric).
+  ocs2::ConstraintMetric thetaMetric = ocs2::ConstraintMetric::Ocs2;
+  /// Mode-aware warm start of the real-time iteration (locomotion_initializer.h) installed as
+  /// the shaped problem's initializer.
+  bool warmStartInitializer = false;
 };
 
 /// The whole MPC problem of ch. 6.4: the unshaped problem (24/24) and its loopshaped version

@@ -16,6 +16,22 @@
 
 namespace ocs2 {
 
+/// How the constraint violation theta of the filter line search (Algorithm 4) weights the
+/// constraints F (initial state, dynamics defects) and G (equalities; plus the violation of the
+/// hard inequalities) of the nodes.
+enum class ConstraintMetric {
+  /// Thesis (6.36): theta = dt ||[F; G]||_2, the 2-norm of all constraints times the nominal
+  /// node spacing dt (the thesis' delta t; one factor for every node, as written).
+  Thesis,
+  /// OCS2's implementation: theta = sqrt(sum_k dt_k ||[F_k; G_k]||^2) with the interval dt_k of
+  /// node k (nominal dt for the initial state and a jump), 1 / sqrt(dt) = 8.2 times the thesis'
+  /// at dt = 15 ms.
+  Ocs2,
+};
+std::string toString(ConstraintMetric metric);
+/// "thesis" or "ocs2"; throws std::invalid_argument naming the text otherwise.
+ConstraintMetric constraintMetricFromString(const std::string& text);
+
 struct SqpSettings {
   scalar_t dt = 0.015;                              ///< nominal node spacing [s]
   IntegratorType integrator = IntegratorType::RK2;  ///< thesis: explicit 2nd-order RK
@@ -30,6 +46,8 @@ struct SqpSettings {
   scalar_t dualTolerance = 1e-9;
   int numThreads = 1;
   LineSearchSettings lineSearch;
+  /// theta of the line search and of the convergence tests against theta_min.
+  ConstraintMetric constraintMetric = ConstraintMetric::Ocs2;
   InteriorPointSettings interiorPoint;
 };
 
@@ -46,7 +64,7 @@ std::string toString(SqpStatus status);
 /// Metrics of one SQP iteration (values at the linearization point unless noted).
 struct SqpIterationMetrics {
   scalar_t cost = 0.0;
-  scalar_t theta = 0.0;                 ///< (6.36)
+  scalar_t theta = 0.0;                 ///< SqpSettings::constraintMetric
   scalar_t maxDynamicsViolation = 0.0;  ///< max-abs defect incl. initial state
   scalar_t maxEqualityViolation = 0.0;
   scalar_t maxInequalityViolation = 0.0;  ///< max(0, -c) over the hard inequalities
