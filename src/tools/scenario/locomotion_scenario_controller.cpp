@@ -139,6 +139,24 @@ std::array<PlannedFootTarget, 4> LocomotionScenarioController::plannedFootTarget
   if (!plan.valid() || !plan.feet) {
     return targets;
   }
+  // The optimized feet: forward kinematics of the policy's nominal state at t (positions only,
+  // so the input does not matter).
+  std::array<Eigen::Vector3d, 4> optimized;
+  optimized.fill(Eigen::Vector3d::Constant(std::nan("")));
+  if (t >= plan.policy->startTime() && t <= plan.policy->finalTime()) {
+    const locomotion::LocomotionModel& robot = controller_.robot();
+    if (!footScratch_) {
+      footScratch_ = std::make_unique<locomotion::KinematicsScratch>(*robot.model);
+    }
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(plan.policy->states.front().size());
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(plan.policy->inputs.front().size());
+    plan.policy->nominal(t, x, u);
+    locomotion::updateKinematics(*robot.model, x, Eigen::VectorXd::Zero(24), *footScratch_);
+    for (std::size_t leg = 0; leg < 4; ++leg) {
+      optimized[leg] =
+          locomotion::frameKinematics(*robot.model, robot.footFrames[leg], *footScratch_).position;
+    }
+  }
   for (int leg = 0; leg < 4; ++leg) {
     const auto& phases = plan.feet->legs[static_cast<std::size_t>(leg)];
     if (phases.empty()) {
@@ -149,6 +167,7 @@ std::array<PlannedFootTarget, 4> LocomotionScenarioController::plannedFootTarget
     target.valid = true;
     target.contact = phase.contact;
     target.reference = plan.feet->position(leg, t);
+    target.optimized = optimized[static_cast<std::size_t>(leg)];
     target.foothold = phase.touchdown;  // a swing phase carries the touch-down it swings to
     target.touchdownTime = phase.contact ? phase.start : phase.end;
     target.regionIndex = phase.regionIndex;

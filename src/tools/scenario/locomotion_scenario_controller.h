@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "perceptive_mpc/control/locomotion_controller.h"
+#include "perceptive_mpc/locomotion/foot_kinematics.h"
 #include "scenario/scenario_controller.h"
 
 namespace pmpc::scenario {
@@ -37,6 +38,8 @@ class LocomotionScenarioController final : public ScenarioController {
   control::LocomotionController controller_;
   std::string gait_;
   bool initialized_ = false;
+  /// Kinematics of the optimized feet for plannedFootTargets (not the MPC's thread scratch).
+  mutable std::unique_ptr<locomotion::KinematicsScratch> footScratch_;
 };
 
 }  // namespace pmpc::scenario

@@ -9,6 +9,7 @@
 // MPC + WBC controller of pmpc_control (locomotion_scenario_controller.h, LOOP-CTRL).
 
 #include <array>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,8 +61,11 @@ struct PlannedFootTarget {
   bool valid = false;    ///< false: no plan, or no phases for this leg
   bool contact = false;  ///< planned in contact at t
   Eigen::Vector3d reference = Eigen::Vector3d::Zero();  ///< planned FOOT frame position at t [m]
-  Eigen::Vector3d foothold = Eigen::Vector3d::Zero();   ///< current / next foothold [m]
-  double touchdownTime = 0.0;                           ///< start of that stance [s]
+  /// FOOT frame of the MPC's own solution at t (forward kinematics of the policy's nominal
+  /// state) [m]: how far the optimized swing follows `reference`; NaN when unknown.
+  Eigen::Vector3d optimized = Eigen::Vector3d::Constant(std::nan(""));
+  Eigen::Vector3d foothold = Eigen::Vector3d::Zero();  ///< current / next foothold [m]
+  double touchdownTime = 0.0;                          ///< start of that stance [s]
   double apexHeight = 0.0;  ///< swing: highest point of the swing reference [m]; stance: 0
   int regionIndex = -1;     ///< terrain region of that foothold, -1 without regions
 };

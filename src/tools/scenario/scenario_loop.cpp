@@ -86,6 +86,13 @@ void writeLogHeader(std::ostream& log) {
       log << ',' << column << '_' << leg;
     }
   }
+  // The MPC solution's FOOT frames (PlannedFootTarget::optimized), last so older scripts keep
+  // their column positions.
+  for (const char* leg : kLegs) {
+    for (const char* column : {"opt_x", "opt_y", "opt_z"}) {
+      log << ',' << column << '_' << leg;
+    }
+  }
   log << '\n';
 }
 
@@ -329,6 +336,10 @@ ScenarioResult runScenario(const ScenarioSpec& spec, const ControllerFactory& ma
             << ',' << target.foothold.z() << ',' << target.touchdownTime << ','
             << target.regionIndex << ',' << (std::isfinite(margin) ? margin : -9.0) << ','
             << (target.contact ? std::nan("") : target.apexHeight);
+      }
+      for (const PlannedFootTarget& target : targets) {
+        const Eigen::Vector3d& p = target.optimized;  // NaN without a plan
+        log << ',' << p.x() << ',' << p.y() << ',' << p.z();
       }
       log << '\n';
     }
