@@ -1,6 +1,7 @@
 #include "perceptive_mpc/locomotion/locomotion_reference.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -8,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include "perceptive_mpc/locomotion/foot_kinematics.h"
+#include "perceptive_mpc/locomotion/foothold_hip_height.h"
 #include "perceptive_mpc/locomotion/switched_model_state.h"
 #include "perceptive_mpc/model/euler_zyx.h"
 #include "perceptive_mpc/model/kinematics.h"
@@ -231,13 +233,39 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
 
   // Hip in world at time t: base pose extrapolated; height never below the measured base (a
   // nominal foothold on the floor of a gap must not lower the hip with it, or the 1 m deep
-  // floor wins (6.13)).
-  auto hipWorldAt = [&](int leg, double t, double nominalZ) {
+  // floor wins (6.13)), except over the lower side of a step down ahead of the leg
+  // (foothold_hip_height.h). The leg stands above the base and above its own foot: a front foot
+  // beyond the box edge, a hind foot still on the box top. A swinging foot counts where it
+  // lifted off: in the air past the edge it would shut the gate in mid-swing, and the
+  // touch-down flipped from the floor back onto the box top (RH on the far edge).
+  const Eigen::Vector2d travel = vCommand.head<2>();
+  const Eigen::Vector2d baseNow(x[S::kPosition], x[S::kPosition + 1]);
+  const double terrainUnderBase = footHeight(baseNow.x(), baseNow.y());
+  std::array<Eigen::Vector2d, 4> standPoint;
+  std::array<double, 4> terrainUnderFoot;
+  const int modeNow = modes.modeAt(t0);
+  for (int l = 0; l < kNumLegs; ++l) {
+    const auto i = static_cast<std::size_t>(l);
+    standPoint[i] = feetNow[i].head<2>();
+    if (!inContact(modeNow, l) && previous_) {
+      const FootPhase& swing = previous_->phaseAt(l, t0);
+      if (!swing.contact)
+        standPoint[i] = swing.liftoff.head<2>();
+    }
+    terrainUnderFoot[i] = footHeight(standPoint[i].x(), standPoint[i].y());
+  }
+  auto hipWorldAt = [&](int leg, double t, const Eigen::Vector3d& nominal) {
     const BasePose p = baseAt(t);
-    const auto& hip = hipsInBase_[static_cast<std::size_t>(leg)];
-    return Eigen::Vector3d(p.x + std::cos(p.yaw) * hip.x() - std::sin(p.yaw) * hip.y(),
-                           p.y + std::sin(p.yaw) * hip.x() + std::cos(p.yaw) * hip.y(),
-                           std::max(nominalZ + settings_.nominalHeight, x[S::kPosition + 2]));
+    const auto li = static_cast<std::size_t>(leg);
+    const auto& hip = hipsInBase_[li];
+    const Eigen::Vector2d at = nominal.head<2>();
+    const bool stepDown =
+        stepDownAhead(at, nominal.z(), baseNow, terrainUnderBase, travel) ||
+        stepDownAhead(at, nominal.z(), standPoint[li], terrainUnderFoot[li], travel);
+    return Eigen::Vector3d(
+        p.x + std::cos(p.yaw) * hip.x() - std::sin(p.yaw) * hip.y(),
+        p.y + std::sin(p.yaw) * hip.x() + std::cos(p.yaw) * hip.y(),
+        footholdHipHeight(nominal.z(), x[S::kPosition + 2], settings_.nominalHeight, stepDown));
   };
   // Stance [touchdown, liftoff] of the foothold to choose; `before`: the same stance as the
   // previous update placed it (null: new in the horizon).
@@ -253,8 +281,8 @@ LocomotionTargets ReferenceGenerator::update(double t0, double tf, const Eigen::
     // and at lift-off (the hips of both instants), and a foothold across the body's sagittal
     // plane (the opposite side). Stepping stones: with only the mid-stance hip, a foot stayed on
     // a stone until it trailed the hip by the whole reach, and a left foot took the right stone.
-    const Eigen::Vector3d hipTouchdown = hipWorldAt(leg, touchdown, nominal.z());
-    const Eigen::Vector3d hipLiftoff = hipWorldAt(leg, liftoff, nominal.z());
+    const Eigen::Vector3d hipTouchdown = hipWorldAt(leg, touchdown, nominal);
+    const Eigen::Vector3d hipLiftoff = hipWorldAt(leg, liftoff, nominal);
     const BasePose mid = baseAt(0.5 * (touchdown + liftoff));
     const double side = (leg == 0 || leg == 2) ? 1.0 : -1.0;  // LF, LH left; RF, RH right
     const Eigen::Vector2d left(-std::sin(mid.yaw), std::cos(mid.yaw));

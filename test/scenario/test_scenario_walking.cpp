@@ -128,12 +128,12 @@ TEST(ScenarioWalking, SteppingStonesSeed0FullCourse) {
   expectPass(walk("stepping_stones", 0, 0.0));
 }
 
-// DISABLED: fell (tilt) 7.19 s at 2.01 m on the far edge, every foothold kept on the box (the hip
-// of the reach check of (6.13) at the measured base height, 0.31 m beyond the leg over the floor).
-// The step-down footholds of 127f565 (reverted in 395ade1: they broke the 2 s box plan test) gave
-// no fall, goal reached at 8.25 s (3.25 m), but 2 missteps: RF (5.49 s) and RH (7.43 s) touch the
-// far top edge of the box while swinging down. The step-up passes.
-TEST(ScenarioWalking, DISABLED_BoxUpAndDown) {
+// Thesis 6.7.2.1: the 35 cm box up, across and down, perception in the loop, 1 m past the far
+// edge. Fell (tilt) at 7.19 s after 2.01 m at the session-4 start: the hip of the reach check of
+// (6.13) stood at the measured base height, 0.31 m beyond the leg over the floor, and every
+// foothold stayed on the box. With the hip over the lower side of a step down ahead of the leg
+// (foothold_hip_height.h): 3.20 m, 54 steps, 0 missteps, goal at 8.32 s (`pmpc scenario box`).
+TEST(ScenarioWalking, BoxUpAndDown) {
   PMPC_REQUIRE_LOCOMOTION_CONTROLLER();
   expectPass(walk("box", 0, 0.0));
 }
