@@ -193,7 +193,8 @@ void InteriorPointSolver::buildHessianTerms(const OcpQp& qp, const OcpQpSolution
 
 QpStatus InteriorPointSolver::initialize(const OcpQp& qp, OcpQpSolution& sol) {
   QpStatus status;
-  if (settings_.coldStart || (settings_.coldStartBoxRows && boxOnly_)) {
+  const bool cold = settings_.coldStart || (settings_.coldStartBoxRows && boxOnly_);
+  if (cold) {
     // w = 0, lambda = 0: the first Newton system transposes and caches the dynamics.
     riccati_.setDynamicsUnchanged(false);
     for (int k = 0; k <= dims_.horizon(); ++k) {
@@ -219,8 +220,43 @@ QpStatus InteriorPointSolver::initialize(const OcpQp& qp, OcpQpSolution& sol) {
     sol.s[k] = sol.s[k].cwiseMax(1.0);
     sol.z[k].setOnes();
   }
-  computeResiduals(qp, sol, res_);
+  if (cold) {
+    coldStartResiduals(qp, sol);
+  } else {
+    computeResiduals(qp, sol, res_);
+  }
   return status;
+}
+
+void InteriorPointSolver::coldStartResiduals(const OcpQp& qp, const OcpQpSolution& sol) {
+  // At x = u = lambda = 0 the residuals are the QP's vectors: rdx = q - Cx'z, rdu = r - Cu'z,
+  // rp = c - s, rb = b, r0 = x0 (no pass over the matrices, which computeResiduals would read
+  // only to multiply them by zero).
+  const int N = dims_.horizon();
+  res_.r0 = qp.x0;
+  for (int k = 0; k <= N; ++k) {
+    const OcpQpStage& st = qp.stages[k];
+    res_.rdx[k] = st.q;
+    if (k < N) {
+      res_.rdu[k] = st.r;
+      res_.rb[k] = st.b;
+    }
+    if (dims_.nc[k] == 0) {
+      continue;
+    }
+    if (allBox_[k]) {
+      for (int i = 0; i < dims_.nc[k]; ++i) {
+        const int j = boxIndex_[k][i];
+        res_.rdu[k][j] -= st.Cu(i, j) * sol.z[k][i];
+      }
+    } else if (dims_.nu[k] > 0) {
+      res_.rdu[k].noalias() -= st.Cu.transpose() * sol.z[k];
+    }
+    if (hasStateRows_[k]) {
+      res_.rdx[k].noalias() -= st.Cx.transpose() * sol.z[k];
+    }
+    res_.rp[k] = st.c - sol.s[k];
+  }
 }
 
 QpStatus InteriorPointSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {

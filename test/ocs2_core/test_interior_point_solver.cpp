@@ -255,17 +255,23 @@ TEST(InteriorPointSolver, ResidualsUpdatedByOneMinusAlphaEqualRecomputedResidual
   }
   general.x0 = box.x0 * 0.1;
   for (const OcpQp* qp : {&box, static_cast<const OcpQp*>(&general)}) {
-    for (int iterations = 1; iterations <= 6; ++iterations) {
+    for (int run = 0; run < 12; ++run) {
+      // Cold start (residuals of the zero iterate set directly) and warm start, 1-6 iterations.
+      const bool cold = run >= 6;
+      const int iterations = 1 + run % 6;
       InteriorPointSettings settings;
       settings.maxIterations = iterations;
       settings.activeSetCompletion = false;
+      settings.coldStart = cold;
+      settings.coldStartBoxRows = cold;
       InteriorPointSolver solver(qp->dims(), settings);
       OcpQpSolution sol;
       sol.resize(qp->dims());
       const QpStatus status = solver.solve(*qp, sol);
       EXPECT_FALSE(status.success) << "converged already: the test would check nothing";
       EXPECT_LT(maxDeviationFromRecomputedResiduals(*qp, sol, solver.residuals()), 1e-10)
-          << (qp == &box ? "box" : "general") << " rows, " << iterations << " iterations";
+          << (qp == &box ? "box" : "general") << " rows, " << (cold ? "cold" : "warm") << " start, "
+          << iterations << " iterations";
     }
   }
 }

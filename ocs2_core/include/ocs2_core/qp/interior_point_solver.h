@@ -104,6 +104,8 @@ class InteriorPointSolver {
   /// Residuals of the iterate recomputed from the QP.
   void computeResiduals(const OcpQp& qp, const OcpQpSolution& sol,
                         InteriorPointResiduals& res) const;
+  /// Residuals of the cold-start iterate (x = u = lambda = 0) into res_.
+  void coldStartResiduals(const OcpQp& qp, const OcpQpSolution& sol);
   /// Active-set completion (see InteriorPointSettings); true if its result, now in sol and res_,
   /// meets the tolerances.
   bool tryActiveSetCompletion(const OcpQp& qp, OcpQpSolution& sol, scalar_t tolerance,
