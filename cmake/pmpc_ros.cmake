@@ -13,7 +13,7 @@ set(PMPC_ROS_SYSTEM_INCLUDES ${catkin_INCLUDE_DIRS}
 
 pmpc_add_library(pmpc_ros_adapters
   SOURCES src/ros/node_params.cpp src/ros/sim_messages.cpp src/ros/terrain_messages.cpp
-          src/ros/footprint_startup.cpp
+          src/ros/footprint_startup.cpp src/ros/tf_feed.cpp
   PUBLIC_LIBS pmpc_sim pmpc_perception ${catkin_LIBRARIES})
 target_include_directories(pmpc_ros_adapters PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src/ros>)
 target_include_directories(pmpc_ros_adapters SYSTEM PUBLIC ${PMPC_ROS_SYSTEM_INCLUDES})
@@ -29,8 +29,16 @@ function(pmpc_ros_add_node name)
   install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endfunction()
 
+# The scenarios of `pmpc scenario` for the nodes: options from parameters (sim_node's scene,
+# controller_node's operator) and the scenario operator (command schedule + course holding).
+pmpc_add_library(pmpc_ros_scenario
+  SOURCES src/ros/scenario_params.cpp src/ros/scenario_operator.cpp src/ros/scenario_step_check.cpp
+  PUBLIC_LIBS pmpc_ros_adapters pmpc_scenario)
+pmpc_add_gtest(test_ros_scenario_operator SOURCES test/ros/test_scenario_operator.cpp
+               LIBS pmpc_ros_scenario)
+
 # sim_node builds the scenes of `pmpc scenario` (scenario::makeScenario).
-pmpc_ros_add_node(sim_node SOURCES src/nodes/sim_node.cpp LIBS pmpc_config pmpc_scenario)
+pmpc_ros_add_node(sim_node SOURCES src/nodes/sim_node.cpp LIBS pmpc_config pmpc_ros_scenario)
 pmpc_ros_add_node(perception_node SOURCES src/nodes/perception_node.cpp
                   LIBS pmpc_config pmpc_model ${PCL_LIBRARIES})
 target_include_directories(perception_node SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
@@ -59,7 +67,8 @@ if(TARGET pmpc_control AND TARGET pmpc_ros_locomotion)
 endif()
 if(PMPC_ROS_HAVE_CONTROLLER)
   pmpc_ros_add_node(controller_node SOURCES src/nodes/controller_node.cpp
-                    LIBS pmpc_ros_locomotion pmpc_control pmpc_config nlohmann_json::nlohmann_json)
+                    LIBS pmpc_ros_locomotion pmpc_ros_scenario pmpc_control pmpc_config
+                         nlohmann_json::nlohmann_json)
 else()
   message(STATUS "pmpc_ros: controller_node skipped (pmpc_control without LocomotionController)")
 endif()
@@ -73,8 +82,8 @@ pmpc_add_gtest(test_ros_adapters SOURCES test/ros/test_ros_adapters.cpp
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_executable(rostest_pmpc_nodes EXCLUDE_FROM_ALL test/ros/rostest_nodes.cpp)
-  target_link_libraries(rostest_pmpc_nodes PRIVATE pmpc_ros_adapters pmpc_model pmpc_config
-                                                   ${GTEST_LIBRARIES})
+  target_link_libraries(rostest_pmpc_nodes PRIVATE pmpc_ros_adapters pmpc_ros_scenario pmpc_model
+                                                   pmpc_config ${GTEST_LIBRARIES})
   target_include_directories(rostest_pmpc_nodes PRIVATE ${PMPC_GENERATED_INCLUDE_DIR})
   target_include_directories(rostest_pmpc_nodes SYSTEM PRIVATE ${GTEST_INCLUDE_DIRS})
   pmpc_strict_warnings(rostest_pmpc_nodes)
@@ -85,6 +94,7 @@ if(CATKIN_ENABLE_TESTING)
   set(PMPC_ROSTEST_DEPENDENCIES rostest_pmpc_nodes sim_node perception_node)
   add_rostest(test/ros/sim_node_rates.test DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES})
   add_rostest(test/ros/perception_node_rate.test DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES})
+  add_rostest(test/ros/tf_feed.test DEPENDENCIES rostest_pmpc_nodes)
   if(PMPC_ROS_HAVE_CONTROLLER)
     add_rostest(test/ros/controller_node_rate.test
                 DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
@@ -92,10 +102,10 @@ if(CATKIN_ENABLE_TESTING)
                 DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
     add_rostest(test/ros/flat_walk.test
                 DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
-    # The stepping-stones launch (lockstep, headless, seed 1: the scenario's scene, start and
-    # 0.25 m/s, perception in the loop) walks >= 3 m without a fall within 20 s of sim time. Seed 1
-    # walks 4.82 m in 24 s without a fall; seeds 0, 2 fall at 12.3 and 15.4 s, seed 4 at 17.0 s
-    # after 3.08 m (issue 9: perception on small stones).
+    # The stepping-stones launch (lockstep, headless, seed 4, the scenario's operator: scene,
+    # start, 0.25 m/s, course holding, stop at the end; perception in the loop) crosses the whole
+    # 5.675 m course without a fall and stops on the end platform (28.6 s of sim time). Seeds
+    # 0, 1, 2, 4, 5 cross; 3, 6, 7 fall at 11.9, 17.3, 11.2 s (issue 9: perception on small stones).
     add_rostest(test/ros/stepping_stones_walk.test
                 DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
   endif()

@@ -16,6 +16,8 @@
   <arg name="in_place_time" default="0" doc="controller: then the gait in place this long [s] before speed (pmpc scenario: 1.0)"/>
   <arg name="terrain_wait" default="5" doc="controller in lockstep: wall seconds to wait for perception's terrain before planning on an older one (the run is then no longer deterministic)"/>
   <arg name="controller" default="false" doc="start controller_node (false: the robot stands on sim_node's fallback)"/>
+  <arg name="operator" default="false" doc="the controller follows the operator of `pmpc scenario TERRAIN` (schedule, course holding, stop at the goal) instead of the start schedule"/>
+  <arg name="exit_when_done" default="false" doc="with operator: end the launch at the scenario's end (goal + 2 s)"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/perceptive_mpc.rviz"/>
   <arg name="record" default="false" doc="rosbag record the run into $(arg bag)"/>
   <arg name="bag" default="$(env HOME)/.ros/perceptive_mpc_$(arg terrain).bag" doc="bag written when record:=true"/>
@@ -54,7 +56,10 @@
   <!-- MPC thread + 400 Hz execution (pmpc_control): torques on joint_torques, plan and markers
        on mpc/plan, mpc/markers; in lockstep the sim waits for each of its torque commands. -->
   <node if="$(arg controller)" pkg="perceptive_mpc" type="controller_node" name="controller"
-        output="screen">
+        output="screen" required="$(arg exit_when_done)">
+    <param if="$(arg operator)" name="scenario" value="$(arg terrain)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="exit_when_done" value="$(arg exit_when_done)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="gait" value="$(arg gait)"/>
     <param name="speed" value="$(arg speed)"/>

@@ -40,11 +40,13 @@
     <param name="robot_config" value="$(arg robot_config)"/>
   </node>
 
-  <!-- Plays the perception inputs (clouds, tf with robot_state_publisher's leg transforms; plus
-       the robot state for the planner) and starts once every one of them has a subscriber, so
-       no cloud is missed. -->
+  <!-- Plays the perception inputs (clouds, tf, the contacts whose feet the start-up fill takes;
+       plus the robot state for the planner) and starts once every one of them has a subscriber, so
+       no cloud is missed. An outgoing queue of 5000 messages per topic (default 100: 0.06 s of
+       the 400 Hz tf): a perception_node stalled by load must not lose a transform, or its tf2
+       interpolates a pose a hair off the recorded run's. -->
   <node pkg="rosbag" type="play" name="play" output="screen" required="$(arg exit_at_end)"
-        args="--clock --rate $(arg rate) --wait-for-subscribers $(arg pause_flag) $(arg bag) --topics /depth/points /tf /tf_static $(arg state_topics)"/>
+        args="--clock --queue 5000 --rate $(arg rate) --wait-for-subscribers $(arg pause_flag) $(arg bag) --topics /depth/points /tf /tf_static /contacts $(arg state_topics)"/>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find perceptive_mpc)/rviz/perceptive_mpc.rviz"/>

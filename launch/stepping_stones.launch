@@ -14,6 +14,11 @@
   <arg name="stand_time" default="0.5" doc="stand this long [s of sim time] before the gait starts"/>
   <arg name="in_place_time" default="1.0" doc="then the gait in place this long [s] before speed"/>
   <arg name="controller" default="false" doc="true: controller_node walks the robot (false: it stands on sim_node's joint-PD fallback)"/>
+  <!-- The operator of `pmpc scenario stepping_stones` (ScenarioSpec::commandAt + steered): it
+       holds the course (yaw rate 1/s x heading error <= 0.2 rad/s, side step 0.5/s x lateral
+       offset <= 0.08 m/s) and stops on the end platform; a /cmd_vel or /gait hands over. -->
+  <arg name="operator" default="true" doc="the scenario's operator commands the run (false: the plain start schedule, then speed)"/>
+  <arg name="exit_when_done" default="false" doc="end the launch 2 s after the course's end is reached"/>
   <arg name="rviz" default="false" doc="start rviz"/>
   <arg name="record" default="false" doc="rosbag record the run into the file of arg bag"/>
   <arg name="bag" default="$(env HOME)/.ros/perceptive_mpc_$(arg scenario)_$(arg seed).bag"/>
@@ -31,6 +36,8 @@
     <arg name="stand_time" value="$(arg stand_time)"/>
     <arg name="in_place_time" value="$(arg in_place_time)"/>
     <arg name="controller" value="$(arg controller)"/>
+    <arg name="operator" value="$(arg operator)"/>
+    <arg name="exit_when_done" value="$(arg exit_when_done)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="record" value="$(arg record)"/>
     <arg name="bag" value="$(arg bag)"/>

@@ -11,10 +11,12 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 setup="${PMPC_SETUP:-$here/install/setup.bash}"
 cache="${PMPC_CACHE_DIR:-$HOME/.cache/perceptive_mpc}"
-duration="${DEMO_DURATION:-20}"  # [s of sim time]
-# Seed 1: the lockstep launch walks 4.8 m of the 5.7 m course in 24 s without a fall (seeds 0, 2
-# fall on the stones; issue 9).
-seed="${DEMO_SEED:-1}"
+# The launch ends when the scenario's operator is done (2 s after the end of the course);
+# DEMO_DURATION only caps the sim time (default: the scenario's own limit, 39.5 s).
+duration="${DEMO_DURATION:-40}"  # [s of sim time]
+# Seed 4: the lockstep launch crosses the whole 5.675 m course (seeds 0-5 all do, with the
+# scenario's course holding; test/ros/stepping_stones_walk.test).
+seed="${DEMO_SEED:-4}"
 port="${PMPC_ROS_PORT:-$((11411 + RANDOM % 500))}"
 summary="$(mktemp /tmp/pmpc_demo_summary.XXXXXX.json)"
 log() { echo "[demo] $*" >&2; }
@@ -45,7 +47,8 @@ fi
 rc=0
 # shellcheck disable=SC2086
 roslaunch -p "$port" perceptive_mpc stepping_stones.launch controller:="$controller" seed:="$seed" \
-  duration:="$duration" summary_file:="$summary" "${view[@]}" ${DEMO_ARGS:-} || rc=$?
+  duration:="$duration" exit_when_done:=true summary_file:="$summary" "${view[@]}" ${DEMO_ARGS:-} \
+  || rc=$?
 
 if [[ "$controller" == false ]]; then
   log "no controller, no walking summary (roslaunch exit $rc)"
@@ -59,10 +62,21 @@ fi
 import json, sys
 s = json.load(open(sys.argv[1]))
 mpc = s.get("mpc_ms", {})
-print("demo summary: {d:.2f} m forward in {t:.1f} s of sim time, {st} steps, {ms} missteps "
-      "({ck} checked against their planned regions){fell}".format(
-          d=s["distance_m"], t=s["sim_time_s"], st=s["steps"], ms=s["missteps"],
-          ck=s["checked_steps"], fell=", FELL after %.1f s" % s["fall_time_s"] if s["fell"] else ""))
+if "goal_distance_m" in s:
+    reached = s.get("goal_reached_s")
+    print("demo summary: {sc} seed {seed}: {res}, {d:.2f} m forward in {t:.1f} s of sim time, "
+          "{st} steps, {ms} missteps (as pmpc scenario counts them){fell}".format(
+              sc=s["scenario"], seed=s["seed"], d=s["distance_m"], t=s["sim_time_s"],
+              res=("crossed the %.3f m course at %.1f s" % (s["goal_distance_m"], reached))
+              if reached is not None else ("did NOT reach the end of the %.3f m course"
+                                           % s["goal_distance_m"]),
+              st=s["scenario_steps"], ms=s["scenario_missteps"],
+              fell=", FELL after %.1f s" % s["fall_time_s"] if s["fell"] else ""))
+else:
+    print("demo summary: {d:.2f} m forward in {t:.1f} s of sim time, {st} steps, {ms} missteps "
+          "({ck} checked against their planned regions){fell}".format(
+              d=s["distance_m"], t=s["sim_time_s"], st=s["steps"], ms=s["missteps"],
+              ck=s["checked_steps"], fell=", FELL after %.1f s" % s["fall_time_s"] if s["fell"] else ""))
 print("MPC: {n} updates, {f} failed, {late} late; update median {med:.1f} ms, p99 {p99:.1f} ms, "
       "max {mx:.1f} ms; WBC tick median {w:.2f} ms".format(
           n=s["mpc_updates"], f=s["mpc_failures"], late=s["mpc_late"], med=mpc.get("median_ms", 0),

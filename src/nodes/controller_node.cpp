@@ -25,6 +25,13 @@
 // (odom), summary_file (JSON written on shutdown, empty: none), marker_period [s] (0.05),
 // sdf_half_extent [m] (1.5), terrain_latency [s] (0.125), terrain_wait [s] (5),
 // wait_for_terrain (true in lockstep; false: take whatever terrain has arrived).
+// ~scenario (empty: none): the operator of `pmpc scenario <scenario>` (ScenarioOperator, with ~seed
+//   and for png ~terrain_png ...) commands the run instead of the start schedule above: stand for
+//   stand_time, the gait in place for in_place_time, then speed with the scenario's course holding
+//   (stepping stones: yaw rate and side step back onto the start line), stop at the distance goal
+//   (the course's end) and stand again; ~exit_when_done (false) shuts the node down at the
+//   scenario's end (goal + stop time) or at a fall. A cmd_vel or gait message hands the run to
+//   the user.
 
 #include <algorithm>
 #include <atomic>
@@ -33,6 +40,7 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -51,6 +59,9 @@
 #include "plan_messages.h"
 #include "robot_state_messages.h"
 #include "run_summary.h"
+#include "scenario_operator.h"
+#include "scenario_params.h"
+#include "scenario_step_check.h"
 #include "terrain_messages.h"
 
 namespace {
@@ -131,7 +142,18 @@ class ControllerNode {
     startCommand_.vx = doubleParam(pnh, "speed", 0.5, -2.0, 2.0);
     standTime_ = doubleParam(pnh, "stand_time", 0.0, 0.0, 1e3);
     inPlaceTime_ = doubleParam(pnh, "in_place_time", 0.0, 0.0, 1e3);
-    if (standTime_ == 0.0 && inPlaceTime_ == 0.0) {
+    if (const std::string name = stringParam(pnh, "scenario", ""); !name.empty()) {
+      scenario::ScenarioOptions options = scenarioOptionsFromParams(pnh, "scenario", name);
+      options.gait = gait_;
+      options.speed = startCommand_.vx;
+      scenario::ScenarioSpec spec = scenario::makeScenario(options);
+      spec.settleTime = standTime_;
+      spec.inPlaceTime = inPlaceTime_;
+      operator_ = std::make_unique<ScenarioOperator>(std::move(spec));
+      stepCheck_ = std::make_unique<ScenarioStepCheck>(operator_->spec());
+      exitWhenDone_ = boolParam(pnh, "exit_when_done", false);
+      startPhase_ = StartPhase::kCommanded;  // the operator's schedule instead
+    } else if (standTime_ == 0.0 && inPlaceTime_ == 0.0) {
       controller_->setCommand(startCommand_);
       startPhase_ = StartPhase::kCommanded;
     }
@@ -276,10 +298,19 @@ class ControllerNode {
     }
     const bool first = !started_;
     if (first) {
-      controller_->reset(m);
-      controller_->setGait(gait_);
-      started_ = true;
       firstTick_ = stamp;
+      if (operator_) {
+        // As the scenario loop: the first command (stance) is set before the reset, so the MPC
+        // starts on its gait.
+        followOperator(0.0, m);
+        controller_->reset(m);
+      } else {
+        controller_->reset(m);
+        controller_->setGait(gait_);
+      }
+      started_ = true;
+    } else if (operator_) {
+      followOperator((stamp - firstTick_).toSec(), m);
     }
     followStartSchedule((stamp - firstTick_).toSec());
     if (lockstep_ && controller_->mpcDue(m.time)) {
@@ -310,6 +341,15 @@ class ControllerNode {
     const control::PlanSnapshot plan = controller_->latestPlan();
     summary_.addTick(m.time, m.basePosition, m.baseRotation, m.footContacts, feet,
                      plan.valid() ? plan.feet.get() : nullptr);
+    if (stepCheck_) {
+      stepCheck_->update(m.time, m.footContacts, feet, plan.valid() ? plan.feet.get() : nullptr);
+    }
+    if (exitWhenDone_ && !shutdownRequested_ && summary_.figures().fell) {
+      shutdownRequested_ = true;  // as the scenario loop: a fall ends the run
+      ROS_WARN("controller_node: the robot fell at %.3f s: shutting down",
+               summary_.figures().fallTime);
+      ros::requestShutdown();
+    }
     publishPlan(plan);
     if (markerPeriod_ > 0.0 && (stamp - lastMarkers_).toSec() >= markerPeriod_ - 1e-9 &&
         contactMarkerPub_.getNumSubscribers() > 0) {
@@ -431,7 +471,40 @@ class ControllerNode {
              elapsed);
   }
 
+  /// The scenario operator's command for this tick (set when it changes, as the scenario loop);
+  /// at its end, with ~exit_when_done, the node shuts down (the summary is written on exit).
+  void followOperator(double elapsed, const control::RobotMeasurement& m) {
+    if (!operatorActive_) {
+      return;
+    }
+    const scenario::ScenarioCommand next =
+        operator_->command(elapsed, m.basePosition, m.baseRotation);
+    const bool firstCommand = !operatorCommand_;
+    if (firstCommand || next.gait != operatorCommand_->gait) {
+      controller_->setGait(next.gait);
+    }
+    if (firstCommand || next.forwardSpeed != operatorCommand_->forwardSpeed ||
+        next.lateralSpeed != operatorCommand_->lateralSpeed ||
+        next.yawRate != operatorCommand_->yawRate) {
+      controller_->setCommand({next.forwardSpeed, next.lateralSpeed, next.yawRate});
+    }
+    if (firstCommand || next.gait != operatorCommand_->gait) {
+      ROS_INFO("controller_node: operator: gait '%s', %.2f m/s at %.3f s (%.2f m of %.2f m)",
+               next.gait.c_str(), next.forwardSpeed, elapsed, operator_->distance(),
+               operator_->spec().goalDistance);
+    }
+    operatorCommand_ = next;
+    if (exitWhenDone_ && !shutdownRequested_ && operator_->finished(elapsed)) {
+      shutdownRequested_ = true;
+      ROS_INFO("controller_node: scenario '%s' done at %.3f s (goal %.2f m reached at %.3f s)",
+               operator_->spec().name.c_str(), elapsed, operator_->spec().goalDistance,
+               operator_->goalReachedAt());
+      ros::requestShutdown();
+    }
+  }
+
   void onTwist(const geometry_msgs::Twist::ConstPtr& twist) {
+    operatorActive_ = false;
     startPhase_ = StartPhase::kCommanded;
     locomotion::TwistCommand command;
     command.vx = twist->linear.x;
@@ -444,6 +517,7 @@ class ControllerNode {
     try {
       controller_->setGait(gait->data);
       gait_ = gait->data;
+      operatorActive_ = false;
       if (startPhase_ != StartPhase::kCommanded) {
         startPhase_ = StartPhase::kCommanded;
         controller_->setCommand(startCommand_);
@@ -485,6 +559,26 @@ class ControllerNode {
     json["mpc_solver_ms"] = toJson(stats.mpcTotal);
     json["tick_ms"] = toJson(stats.tick);
     json["wbc_ms"] = toJson(stats.wbc);
+    if (operator_) {
+      json["scenario"] = operator_->spec().name;
+      json["seed"] = operator_->spec().seed;
+      json["goal_distance_m"] = operator_->spec().goalDistance;
+      json["goal_reached_s"] = operator_->goalReached() ? nlohmann::json(operator_->goalReachedAt())
+                                                        : nlohmann::json(nullptr);
+      json["course_done"] = operator_->finished(run.duration);
+      // Steps and missteps as `pmpc scenario` counts them (debounced; off the ground-truth faces
+      // or > 2 cm off the planned region).
+      json["scenario_steps"] = stepCheck_->steps();
+      json["scenario_missteps"] = stepCheck_->missteps();
+      nlohmann::json log = nlohmann::json::array();
+      for (const scenario::Misstep& misstep : stepCheck_->misstepLog()) {
+        log.push_back({{"time_s", misstep.time - firstTick_.toSec()},
+                       {"leg", misstep.leg},
+                       {"reason", misstep.reason},
+                       {"polygon_distance_m", misstep.polygonDistance}});
+      }
+      json["misstep_log"] = log;
+    }
     json["terrain_timeouts"] = terrainTimeouts_;
     json["tick_errors"] = tickErrors_;
     json["command_resends"] = resends_;
@@ -518,6 +612,12 @@ class ControllerNode {
   std::vector<std::string> jointNames_, footNames_;
 
   std::unique_ptr<control::LocomotionController> controller_;
+  std::unique_ptr<ScenarioOperator> operator_;
+  std::unique_ptr<ScenarioStepCheck> stepCheck_;
+  bool operatorActive_ = true;
+  bool exitWhenDone_ = false;
+  bool shutdownRequested_ = false;
+  std::optional<scenario::ScenarioCommand> operatorCommand_;
   bool started_ = false;
   ros::Time firstTick_, lastTick_, lastMarkers_;
   bool waitForTerrain_ = true;

@@ -14,12 +14,18 @@
 //
 // Start-up (as elevation mapping's initialization under the robot, and as `pmpc scenario`): once
 // the first scan is fused, the empty cells under and around the standing feet take the plane
-// through their soles (ros_layer::fillUnderFeet), the feet looked up in tf2
-// (robot_state_publisher's foot frames) at that scan's stamp. The front camera sees the ground only
-// from 0.86 m ahead of the base: without the fill, inpainting puts whatever borders the blind zone
-// under the robot (the floor 1 m below a stepping-stones platform). No foot frames in tf2
-// (~footprint_fill false, or no robot_state_publisher): the clouds wait until the queue overflows,
+// through their soles (ros_layer::fillUnderFeet), the feet of the sim's `contacts` message of that
+// scan's stamp (all four in contact, else the next scan's; ~footprint_feet contacts, default) or
+// the foot frames in tf2 (~footprint_feet tf: robot_state_publisher's, which publishes a wall-time
+// dependent subset of the ticks, so lockstep runs are not repeatable). The front camera sees the
+// ground only from 0.86 m ahead of the base: without the fill, inpainting puts whatever borders the
+// blind zone under the robot (the floor 1 m below a stepping-stones platform). No feet
+// (~footprint_fill false, or no contacts publisher): the clouds wait until the queue overflows,
 // then the fill is skipped with a warning.
+//
+// tf comes in through ros_layer::TfFeed with a queue of ~tf_queue_size (20000 = 25 s of the
+// sim's and robot_state_publisher's 400 Hz transforms): a transform lost in tf2_ros's listener
+// queue of 100 made tf2 interpolate its neighbours, a pose a hair off the one the replay looks up.
 //
 // Deterministic by construction (so that a replayed bag reproduces the terrain exactly): an
 // update is triggered by the first cloud of a newer scan stamp, once the fused data reaches the
@@ -36,7 +42,6 @@
 #include <pcl_conversions/pcl_conversions.h>
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
-#include <tf2_ros/transform_listener.h>
 
 #include "footprint_startup.h"
 #include "node_params.h"
@@ -45,6 +50,7 @@
 #include "pmpc_perception/point_cloud_input.h"
 #include "pmpc_perception/terrain_model.h"
 #include "terrain_messages.h"
+#include "tf_feed.h"
 
 namespace {
 
@@ -71,8 +77,10 @@ class PerceptionNode {
         worldFrame_(stringParam(pnh, "world_frame", "odom")),
         robotFrame_(stringParam(pnh, "robot_frame", "base")),
         updatePeriod_(1.0 / doubleParam(pnh, "update_rate", 20.0, 0.1, 1000.0)),
-        tfListener_(tfBuffer_) {
+        tfFeed_(tfBuffer_,
+                static_cast<std::uint32_t>(intParam(pnh, "tf_queue_size", 20000, 100, 10000000))) {
     fillPending_ = boolParam(pnh, "footprint_fill", true);
+    feetFromTf_ = choiceParam(pnh, "footprint_feet", "contacts", {"contacts", "tf"}) == "tf";
     fill_.footFrames = model::loadRobotDescription(
                            stringParam(pnh, "robot_config", config::configPath("robot.yaml")))
                            .footFrames;
@@ -85,6 +93,14 @@ class PerceptionNode {
     regionPub_ = nh.advertise<visualization_msgs::MarkerArray>("terrain/regions", 2);
     cloudSub_ = nh.subscribe("depth/points", static_cast<std::uint32_t>(queueLimit_),
                              &PerceptionNode::onCloud, this);
+    if (fillPending_ && !feetFromTf_) {
+      contactSub_ = nh.subscribe<perceptive_mpc::FootContacts>(
+          "contacts", 1000, [this](const perceptive_mpc::FootContacts::ConstPtr& contacts) {
+            if (fillPending_) {
+              contacts_.add(*contacts);
+            }
+          });
+    }
     // Retries the waiting clouds as tf2 fills up (affects latency only, never the order).
     retryTimer_ = nh.createWallTimer(ros::WallDuration(0.005),
                                      [this](const ros::WallTimerEvent&) { processPending(); });
@@ -145,14 +161,14 @@ class PerceptionNode {
   /// feet there yet. Feet missed at that stamp (tf2 already past it): the next scan is used.
   bool fillUnderStandingFeet() {
     std::vector<Eigen::Vector3d> soles;
-    const FeetAtStamp feet = solesAtStamp(tfBuffer_, worldFrame_, fill_, lastFused_, &soles);
+    const FeetAtStamp feet = feetFromTf_
+                                 ? solesAtStamp(tfBuffer_, worldFrame_, fill_, lastFused_, &soles)
+                                 : contacts_.solesAtStamp(lastFused_, fill_.soleOffset, &soles);
     if (feet == FeetAtStamp::kWaiting) {
       if (pending_.size() > queueLimit_) {
         fillPending_ = false;
-        ROS_WARN(
-            "perception_node: no foot frames in tf2 at %.4f s: no start-up fill under the "
-            "feet",
-            lastFused_.toSec());
+        ROS_WARN("perception_node: no feet (%s) at %.4f s: no start-up fill under the feet",
+                 feetFromTf_ ? "foot frames in tf2" : "contacts", lastFused_.toSec());
       }
       return false;
     }
@@ -216,7 +232,7 @@ class PerceptionNode {
   double updatePeriod_;
 
   tf2_ros::Buffer tfBuffer_;
-  tf2_ros::TransformListener tfListener_;
+  TfFeed tfFeed_;
   ros::Subscriber cloudSub_;
   ros::WallTimer retryTimer_;
   std::deque<sensor_msgs::PointCloud2::ConstPtr> pending_;
@@ -225,6 +241,9 @@ class PerceptionNode {
 
   FootprintFillSettings fill_;
   bool fillPending_ = true;
+  bool feetFromTf_ = false;
+  ContactHistory contacts_;
+  ros::Subscriber contactSub_;
 
   ros::Time lastFused_;
   ros::Time nextUpdate_;  ///< nominal stamp of the next update (zero: at the first newer scan)

@@ -42,8 +42,8 @@
 #include "pmpc_sim/anymal_sim.h"
 #include "pmpc_sim/sim_config_loader.h"
 #include "pmpc_sim/stand_controller.h"
-#include "pmpc_sim/terrain_generators.h"
 #include "scenario/scenario_definition.h"
+#include "scenario_params.h"
 #include "sim_messages.h"
 
 namespace {
@@ -66,21 +66,7 @@ struct SimNodeOptions {
 /// The scene of `pmpc scenario <terrain>` (scenario::makeScenario: one generator and one set of
 /// scene parameters for the CLI and the launch files, e.g. the stepping stones' 2 m platforms).
 sim::TerrainScene loadScene(const ros::NodeHandle& pnh) {
-  std::vector<std::string> names = sim::terrainNames();
-  names.emplace_back("png");
-  scenario::ScenarioOptions options;
-  options.name = choiceParam(pnh, "terrain", "flat", names);
-  options.seed = static_cast<std::uint64_t>(intParam(pnh, "seed", 0, 0, 1 << 30));
-  if (options.name == "png") {
-    options.terrainPng = stringParam(pnh, "terrain_png", "");
-    if (options.terrainPng.empty()) {
-      throw std::invalid_argument("terrain 'png' needs parameter '" +
-                                  pnh.resolveName("terrain_png") + "'");
-    }
-    options.resolution = doubleParam(pnh, "terrain_resolution", 0.04, 1e-3, 10.0);
-    options.heightScale = doubleParam(pnh, "terrain_height_scale", 1.0, 1e-6, 100.0);
-  }
-  return scenario::makeScenario(options).scene;
+  return scenario::makeScenario(scenarioOptionsFromParams(pnh, "terrain", "flat")).scene;
 }
 
 class SimNode {

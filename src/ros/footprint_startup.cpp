@@ -1,6 +1,9 @@
 #include "footprint_startup.h"
 
+#include <algorithm>
 #include <stdexcept>
+
+#include <boost/make_shared.hpp>
 
 #include <tf2/exceptions.h>
 
@@ -41,6 +44,37 @@ FeetAtStamp solesAtStamp(const tf2::BufferCore& tf, const std::string& worldFram
     soles->emplace_back(p.x, p.y, p.z - settings.soleOffset);
   }
   return state;
+}
+
+void ContactHistory::add(const perceptive_mpc::FootContacts& contacts) {
+  history_.push_back(boost::make_shared<const perceptive_mpc::FootContacts>(contacts));
+  while (history_.size() > capacity_) {
+    history_.pop_front();
+  }
+}
+
+FeetAtStamp ContactHistory::solesAtStamp(const ros::Time& stamp, double soleOffset,
+                                         std::vector<Eigen::Vector3d>* soles) const {
+  bool newer = false;
+  for (const auto& contacts : history_) {
+    newer = newer || contacts->header.stamp > stamp;
+    if (contacts->header.stamp != stamp) {
+      continue;
+    }
+    if (contacts->feet.size() != 4 ||
+        !std::all_of(contacts->feet.begin(), contacts->feet.end(),
+                     [](const perceptive_mpc::FootContact& f) { return f.in_contact; })) {
+      return FeetAtStamp::kMissed;  // not standing on all four: the next scan
+    }
+    if (soles != nullptr) {
+      soles->clear();
+      for (const perceptive_mpc::FootContact& foot : contacts->feet) {
+        soles->emplace_back(foot.position.x, foot.position.y, foot.position.z - soleOffset);
+      }
+    }
+    return FeetAtStamp::kReady;
+  }
+  return newer ? FeetAtStamp::kMissed : FeetAtStamp::kWaiting;
 }
 
 int fillUnderFeet(perception::ElevationMap& map, const std::vector<Eigen::Vector3d>& soles,

@@ -5,6 +5,7 @@
 // depth scan, as `pmpc scenario` does with the simulator's feet
 // (src/tools/scenario/perception_loop.h, PerceptionLoop::initializeUnderFeet).
 
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include <tf2/buffer_core.h>
 #include <Eigen/Core>
 
+#include "perceptive_mpc/FootContacts.h"
 #include "pmpc_perception/elevation_map.h"
 
 namespace pmpc::ros_layer {
@@ -42,6 +44,28 @@ enum class FeetAtStamp {
 FeetAtStamp solesAtStamp(const tf2::BufferCore& tf, const std::string& worldFrame,
                          const FootprintFillSettings& settings, const ros::Time& stamp,
                          std::vector<Eigen::Vector3d>* soles);
+
+/// The sim's foot contacts (perceptive_mpc/FootContacts: every control tick, foot frame origins in
+/// the world frame, contact flags), kept by stamp, as the start-up fill's source of the feet:
+/// robot_state_publisher's foot frames in tf2 are a wall-time dependent subset of the ticks (it
+/// subscribes joint_states with a queue of 1 and publishes at most every 20 ms), so the feet
+/// interpolated at the first scan's stamp, the filled plane and with it every lockstep run
+/// differed between runs (seed 4 of the stepping stones: across the course once, fell at 16.5 s
+/// the next time).
+class ContactHistory {
+ public:
+  explicit ContactHistory(std::size_t capacity = 4000) : capacity_(capacity) {}
+  void add(const perceptive_mpc::FootContacts& contacts);
+  /// Soles (the foot positions lowered by `soleOffset`) at exactly `stamp`: kReady if that tick's
+  /// contacts are in with all four feet in contact (as the scenario, which fills only then);
+  /// kMissed if they are not (or not every foot is in contact) but newer ones are; else kWaiting.
+  FeetAtStamp solesAtStamp(const ros::Time& stamp, double soleOffset,
+                           std::vector<Eigen::Vector3d>* soles) const;
+
+ private:
+  std::size_t capacity_;
+  std::deque<perceptive_mpc::FootContacts::ConstPtr> history_;
+};
 
 /// Fills the empty cells under and around the soles with the plane through them; returns the
 /// number of cells filled (perception::fillUnobservedFootprint).

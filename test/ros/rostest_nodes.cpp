@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <cstring>
 #include <iostream>
+#include <iterator>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -24,6 +26,7 @@
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/SetBool.h>
+#include <tf2/buffer_core.h>
 #include <tf2_msgs/TFMessage.h>
 #include <Eigen/Geometry>
 
@@ -32,7 +35,9 @@
 #include "perceptive_mpc/SegmentedTerrain.h"
 #include "perceptive_mpc/config/config_node.h"
 #include "perceptive_mpc/model/robot_description.h"
+#include "scenario/scenario_definition.h"
 #include "terrain_messages.h"
+#include "tf_feed.h"
 
 namespace {
 
@@ -313,48 +318,97 @@ TEST(ControllerNode, AnswersEveryTickAt400HzOfSimTime) {
   EXPECT_TRUE(namedJoints) << "torque commands name the joints in canonical order";
 }
 
-/// Odometry watcher of the walk runs: distance along x and a fall (base below 0.2 m or tilted more
-/// than 1 rad), in sim time from the first odometry message, until 3 m, a fall or 20 s.
-void expectWalksThreeMetersWithoutFall() {
-  ros::NodeHandle nh;
+/// Odometry of the walk runs: distance along x from the first message (and its largest value), a
+/// fall (base below 0.2 m or tilted more than 1 rad), sim time from the first message, and when the
+/// distance first reached `goal`.
+struct WalkWatcher {
   bool started = false;
-  double x0 = 0.0, t0 = 0.0, distance = 0.0, simTime = 0.0;
+  double x0 = 0.0, t0 = 0.0, distance = 0.0, maxDistance = 0.0, simTime = 0.0;
   bool fell = false;
   double fallTime = 0.0;
-  ros::Subscriber odom =
-      nh.subscribe<nav_msgs::Odometry>("odom", 2000, [&](const nav_msgs::Odometry::ConstPtr& m) {
-        const auto& p = m->pose.pose;
-        if (!started) {
-          started = true;
-          x0 = p.position.x;
-          t0 = m->header.stamp.toSec();
-        }
-        simTime = m->header.stamp.toSec() - t0;
-        distance = p.position.x - x0;
-        const Eigen::Quaterniond q(p.orientation.w, p.orientation.x, p.orientation.y,
-                                   p.orientation.z);
-        const double tilt = std::acos(std::clamp(q.toRotationMatrix()(2, 2), -1.0, 1.0));
-        if (!fell && (p.position.z < 0.2 || tilt > 1.0)) {
-          fell = true;
-          fallTime = simTime;
-        }
-      });
+  double goal = std::numeric_limits<double>::infinity();
+  double reachedAt = -1.0;  ///< sim time the goal was reached (-1: not yet)
+  ros::Subscriber odom;
+
+  explicit WalkWatcher(ros::NodeHandle& nh, double goalDistance = 0.0) {
+    if (goalDistance > 0.0) {
+      goal = goalDistance;
+    }
+    odom = nh.subscribe<nav_msgs::Odometry>(
+        "odom", 2000, [this](const nav_msgs::Odometry::ConstPtr& m) { onOdometry(*m); });
+  }
+  void onOdometry(const nav_msgs::Odometry& m) {
+    const auto& p = m.pose.pose;
+    if (!started) {
+      started = true;
+      x0 = p.position.x;
+      t0 = m.header.stamp.toSec();
+    }
+    simTime = m.header.stamp.toSec() - t0;
+    distance = p.position.x - x0;
+    maxDistance = std::max(maxDistance, distance);
+    if (reachedAt < 0.0 && distance >= goal) {
+      reachedAt = simTime;
+    }
+    const Eigen::Quaterniond q(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
+    const double tilt = std::acos(std::clamp(q.toRotationMatrix()(2, 2), -1.0, 1.0));
+    if (!fell && (p.position.z < 0.2 || tilt > 1.0)) {
+      fell = true;
+      fallTime = simTime;
+    }
+  }
+};
+
+/// The flat walk run: until 3 m, a fall or 20 s.
+void expectWalksThreeMetersWithoutFall() {
+  ros::NodeHandle nh;
+  const WalkWatcher walk(nh);
   // 20 s of sim time in lockstep took 250 s of wall time at load 38 (rostest's time-limit of the
   // walk tests is 900 s).
-  ASSERT_TRUE(spinUntil([&] { return fell || distance >= 3.0 || simTime > 20.0; }, 840.0))
-      << "after " << simTime << " s of sim time, " << distance << " m";
-  EXPECT_FALSE(fell) << "fell after " << fallTime << " s of sim time, " << distance << " m";
-  EXPECT_GE(distance, 3.0) << "walked " << distance << " m in " << simTime << " s of sim time";
+  ASSERT_TRUE(
+      spinUntil([&] { return walk.fell || walk.distance >= 3.0 || walk.simTime > 20.0; }, 840.0))
+      << "after " << walk.simTime << " s of sim time, " << walk.distance << " m";
+  EXPECT_FALSE(walk.fell) << "fell after " << walk.fallTime << " s of sim time, " << walk.distance
+                          << " m";
+  EXPECT_GE(walk.distance, 3.0) << "walked " << walk.distance << " m in " << walk.simTime
+                                << " s of sim time";
 }
 
-// stepping_stones.launch in lockstep, headless: the controller walks at least 3 m forward
-// (odom, sim time) without a fall within 20 s.
-TEST(WalkRun, SteppingStonesThreeMetersWithoutFall) {
-  expectWalksThreeMetersWithoutFall();
+// stepping_stones.launch in lockstep, headless, with the scenario's operator (course holding, stop
+// at the end): ANYmal crosses the whole course of `pmpc scenario stepping_stones --seed S` (the
+// distance goal of scenario::makeScenario, from the start to the middle of the end platform)
+// without a fall, stops there (it does not walk on: less than 0.4 m past the goal 1 s later) and
+// stays up. Odometry in sim time from the first message.
+TEST(WalkRun, SteppingStonesWholeCourseAndStopOnTheEndPlatform) {
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  int seed = 0;
+  ASSERT_TRUE(pnh.getParam("seed", seed));
+  pmpc::scenario::ScenarioOptions options;
+  options.name = "stepping_stones";
+  options.seed = static_cast<std::uint64_t>(seed);
+  const double goal = pmpc::scenario::makeScenario(options).goalDistance;  // 5.675 m
+  const WalkWatcher walk(nh, goal);
+  // 28 s of sim time; the scenario's own time limit is 1.5 x the walking time + 5.5 s (39.5 s).
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        return walk.fell || (walk.reachedAt >= 0.0 && walk.simTime >= walk.reachedAt + 1.0) ||
+               walk.simTime > 39.5;
+      },
+      840.0))
+      << "after " << walk.simTime << " s of sim time, " << walk.distance << " m";
+  EXPECT_FALSE(walk.fell) << "fell after " << walk.fallTime << " s of sim time, " << walk.distance
+                          << " m";
+  ASSERT_GE(walk.reachedAt, 0.0) << "walked " << walk.maxDistance << " m of the " << goal
+                                 << " m course in " << walk.simTime << " s of sim time";
+  std::cout << "stepping stones seed " << seed << ": course end (" << goal << " m) at "
+            << walk.reachedAt << " s of sim time, " << walk.distance << " m at " << walk.simTime
+            << " s" << std::endl;
+  EXPECT_LT(walk.maxDistance, goal + 0.4) << "did not stop at the end of the course";
 }
 
-// flat.launch in lockstep, headless, with perception in the loop: the same run on flat ground, so
-// the full ROS path (sim_node, perception_node, controller_node) walks in CI.
+// flat.launch in lockstep, headless, with perception in the loop: the full ROS path (sim_node,
+// perception_node, controller_node) walks at least 3 m without a fall within 20 s of sim time.
 TEST(WalkRun, FlatThreeMetersWithoutFall) {
   expectWalksThreeMetersWithoutFall();
 }
@@ -520,12 +574,19 @@ TEST(ReplayRoundTrip, ReplayedTerrainEqualsRecorded) {
   ASSERT_TRUE(pnh.getParam("bag", bagPath));
   std::map<std::int64_t, perceptive_mpc::SegmentedTerrain> recorded;
   std::int64_t lastCloud = -1;
+  std::set<std::int64_t> baseStamps;  // sim_node's odom -> base, one per 2.5 ms tick
   {
     rosbag::Bag bag(bagPath, rosbag::bagmode::Read);
-    rosbag::View view(bag,
-                      rosbag::TopicQuery(std::vector<std::string>{"/terrain", "/depth/points"}));
+    rosbag::View view(
+        bag, rosbag::TopicQuery(std::vector<std::string>{"/terrain", "/depth/points", "/tf"}));
     for (const rosbag::MessageInstance& m : view) {
-      if (const auto cloud = m.instantiate<sensor_msgs::PointCloud2>()) {
+      if (const auto tf = m.instantiate<tf2_msgs::TFMessage>()) {
+        for (const auto& t : tf->transforms) {
+          if (t.child_frame_id == "base") {
+            baseStamps.insert(ns(t.header.stamp));
+          }
+        }
+      } else if (const auto cloud = m.instantiate<sensor_msgs::PointCloud2>()) {
         lastCloud = std::max(lastCloud, ns(cloud->header.stamp));
       } else if (const auto terrain = m.instantiate<perceptive_mpc::SegmentedTerrain>()) {
         recorded[ns(terrain->header.stamp)] = *terrain;
@@ -536,6 +597,14 @@ TEST(ReplayRoundTrip, ReplayedTerrainEqualsRecorded) {
   // reproduced from the bag (the recorder may have stopped between the two).
   recorded.erase(recorded.lower_bound(lastCloud), recorded.end());
   ASSERT_GE(recorded.size(), 10U) << bagPath << " holds too few terrain messages";
+  // A pose the recorder lost is interpolated by the replay's tf2 (a hair off the live lookup):
+  // the bag must hold every tick's base pose up to the last compared terrain.
+  ASSERT_FALSE(baseStamps.empty());
+  std::vector<std::int64_t> recordedTicks;
+  std::copy(baseStamps.begin(), baseStamps.upper_bound(recorded.rbegin()->first),
+            std::back_inserter(recordedTicks));
+  expectEveryStep(recordedTicks, recordedTicks.front(), recordedTicks.back(), kTickNs,
+                  "odom -> base in the bag");
 
   std::map<std::int64_t, perceptive_mpc::SegmentedTerrain> replayed;
   ros::Subscriber sub = nh.subscribe<perceptive_mpc::SegmentedTerrain>(
@@ -567,6 +636,68 @@ TEST(ReplayRoundTrip, ReplayedTerrainEqualsRecorded) {
     ++compared;
   }
   EXPECT_EQ(compared, recorded.size());
+}
+
+// ------------------------------------------------------------------------------ tf feed
+
+/// Translations x of a burst of transforms: not linear in k, so a lost sample shows (tf2 then
+/// interpolates its neighbours).
+double burstX(int k) {
+  return std::sin(0.7 * k);
+}
+
+/// How many of `burst` transforms a TfFeed with `queueSize` hands to tf2 when the whole burst
+/// arrives before it is served (perception_node under load, a bag played in bursts); every kept
+/// sample must be looked up exactly.
+int transformsKeptOfABurst(std::uint32_t queueSize, int burst) {
+  ros::NodeHandle nh;
+  tf2::BufferCore buffer(ros::Duration(100.0));
+  const std::string topic = "tf_feed_test_" + std::to_string(queueSize);
+  pmpc::ros_layer::TfFeed feed(buffer, queueSize, false, topic, topic + "_static");
+  // A subscription of the test on the same topic: once it has counted the burst, the feed's
+  // queue has been offered every message too.
+  int counted = 0;
+  ros::Subscriber counter =
+      nh.subscribe<tf2_msgs::TFMessage>(topic, static_cast<std::uint32_t>(burst) + 10,
+                                        [&](const tf2_msgs::TFMessage::ConstPtr&) { ++counted; });
+  ros::Publisher pub = nh.advertise<tf2_msgs::TFMessage>(topic, static_cast<std::uint32_t>(burst));
+  EXPECT_TRUE(spinUntil([&] { return pub.getNumSubscribers() > 0; }));
+  const ros::Time t0(1.0);
+  const ros::Duration tick(0.0025);
+  for (int k = 0; k < burst; ++k) {
+    tf2_msgs::TFMessage message;
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = t0 + tick * k;
+    t.header.frame_id = "odom";
+    t.child_frame_id = "base";
+    t.transform.translation.x = burstX(k);
+    t.transform.rotation.w = 1.0;
+    message.transforms.push_back(t);
+    pub.publish(message);
+  }
+  EXPECT_TRUE(spinUntil([&] { return counted == burst; })) << counted << " of " << burst;
+  feed.callAvailable();
+  int kept = 0;
+  for (int k = 0; k < burst; ++k) {
+    const ros::Time stamp = t0 + tick * k;
+    if (!buffer.canTransform("odom", "base", stamp)) {
+      continue;  // before the oldest kept sample
+    }
+    const double x = buffer.lookupTransform("odom", "base", stamp).transform.translation.x;
+    kept += std::abs(x - burstX(k)) < 1e-12 ? 1 : 0;
+  }
+  EXPECT_EQ(feed.rejected(), 0);
+  return kept;
+}
+
+// perception_node's tf input (replay_roundtrip once failed under load: tf2_ros's listener queue of
+// 100 lost transforms, tf2 interpolated, the pose differed by 1e-7 m from the recorded run's).
+// 3000 transforms = 7.5 s of the sim's 400 Hz tf arrive before the feed is served: the feed of
+// perception_node (20000) keeps each, exactly; the listener's 100 would lose all but 100.
+TEST(TfFeed, KeepsEveryTransformOfABurstThatArrivesBeforeItIsServed) {
+  constexpr int kBurst = 3000;
+  EXPECT_EQ(transformsKeptOfABurst(20000, kBurst), kBurst);
+  EXPECT_LE(transformsKeptOfABurst(100, kBurst), 100);
 }
 
 }  // namespace

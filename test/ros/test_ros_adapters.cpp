@@ -320,6 +320,46 @@ struct StandingRobot {
   }
 };
 
+/// Contacts of one tick: the feet at x = +-0.37, y = +-0.2, z = 0.0075 + dz, standing unless
+/// `lifted` (a leg index).
+perceptive_mpc::FootContacts contactsAt(double stamp, double dz, int lifted = -1) {
+  perceptive_mpc::FootContacts contacts;
+  contacts.header.stamp = ros::Time(stamp);
+  for (int leg = 0; leg < 4; ++leg) {
+    perceptive_mpc::FootContact foot;
+    foot.in_contact = leg != lifted;
+    foot.position.x = leg < 2 ? 0.37 : -0.37;
+    foot.position.y = leg % 2 == 0 ? 0.2 : -0.2;
+    foot.position.z = 0.0075 + dz;
+    contacts.feet.push_back(foot);
+  }
+  return contacts;
+}
+
+TEST(FootprintStartup, SolesFromTheContactsOfExactlyTheScanStamp) {
+  ContactHistory history(3);
+  std::vector<Eigen::Vector3d> soles;
+  EXPECT_EQ(history.solesAtStamp(ros::Time(1.0), 0.0075, &soles), FeetAtStamp::kWaiting);
+  history.add(contactsAt(0.9975, 0.001));
+  EXPECT_EQ(history.solesAtStamp(ros::Time(1.0), 0.0075, &soles), FeetAtStamp::kWaiting);
+  history.add(contactsAt(1.0, 0.002));
+  history.add(contactsAt(1.0025, 0.003));
+  ASSERT_EQ(history.solesAtStamp(ros::Time(1.0), 0.0075, &soles), FeetAtStamp::kReady);
+  ASSERT_EQ(soles.size(), 4U);
+  // That tick's feet (not a neighbour's), lowered by the sole offset.
+  EXPECT_DOUBLE_EQ(soles[0].z(), 0.002);
+  EXPECT_DOUBLE_EQ(soles[3].x(), -0.37);
+  EXPECT_DOUBLE_EQ(soles[3].y(), -0.2);
+  // A stamp between ticks is never interpolated: missed once newer contacts are in.
+  EXPECT_EQ(history.solesAtStamp(ros::Time(1.001), 0.0075, &soles), FeetAtStamp::kMissed);
+  // Beyond the capacity (3) the oldest tick is gone.
+  history.add(contactsAt(1.005, 0.0));
+  EXPECT_EQ(history.solesAtStamp(ros::Time(0.9975), 0.0075, &soles), FeetAtStamp::kMissed);
+  // A lifted foot: not standing, the fill waits for a later scan.
+  history.add(contactsAt(1.0075, 0.0, 2));
+  EXPECT_EQ(history.solesAtStamp(ros::Time(1.0075), 0.0075, &soles), FeetAtStamp::kMissed);
+}
+
 TEST(FootprintStartup, SolesAreTheFootFramesInTheWorldLoweredByTheSoleOffset) {
   StandingRobot robot;
   const tf2::BufferCore& tf = robot.tf;

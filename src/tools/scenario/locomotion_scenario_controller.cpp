@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "perceptive_mpc/model/euler_zyx.h"
+#include "scenario/scenario_metrics.h"
 
 namespace pmpc::scenario {
 
@@ -96,29 +97,11 @@ ControllerReport LocomotionScenarioController::report() const {
 }
 
 std::vector<PlannedStance> LocomotionScenarioController::plannedStances(double t) const {
-  std::vector<PlannedStance> stances;
   const control::PlanSnapshot plan = controller_.latestPlan();
   if (!plan.valid() || !plan.feet) {
-    return stances;
+    return {};
   }
-  for (int leg = 0; leg < 4; ++leg) {
-    if (plan.feet->legs[static_cast<std::size_t>(leg)].empty()) {
-      continue;
-    }
-    const locomotion::FootPhase& phase = plan.feet->phaseAt(leg, t);
-    if (!phase.contact || t < phase.start) {
-      continue;
-    }
-    PlannedStance stance;
-    stance.leg = leg;
-    stance.touchdownTime = phase.start;
-    stance.liftoffTime = phase.end;
-    stance.foothold = phase.touchdown;
-    stance.halfSpaceA = phase.halfSpaceA;
-    stance.halfSpaceB = phase.halfSpaceB;
-    stances.push_back(std::move(stance));
-  }
-  return stances;
+  return plannedStancesAt(*plan.feet, t);
 }
 
 std::optional<Eigen::Vector3d> LocomotionScenarioController::plannedBasePosition(double t) const {

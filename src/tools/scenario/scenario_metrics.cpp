@@ -71,6 +71,28 @@ double distanceToConvexPolygon(const perception::Polygon2d& polygon, const Eigen
   return distance;
 }
 
+std::vector<PlannedStance> plannedStancesAt(const locomotion::FootReferences& plan, double t) {
+  std::vector<PlannedStance> stances;
+  for (int leg = 0; leg < 4; ++leg) {
+    if (plan.legs[static_cast<std::size_t>(leg)].empty()) {
+      continue;
+    }
+    const locomotion::FootPhase& phase = plan.phaseAt(leg, t);
+    if (!phase.contact || t < phase.start) {
+      continue;  // in swing, or before the plan's first phase
+    }
+    PlannedStance stance;
+    stance.leg = leg;
+    stance.touchdownTime = phase.start;
+    stance.liftoffTime = phase.end;
+    stance.foothold = phase.touchdown;
+    stance.halfSpaceA = phase.halfSpaceA;
+    stance.halfSpaceB = phase.halfSpaceB;
+    stances.push_back(std::move(stance));
+  }
+  return stances;
+}
+
 double distanceToPlannedPolygon(const PlannedStance& stance, const Eigen::Vector3d& contactPoint) {
   if (stance.polygon.empty()) {
     if (stance.halfSpaceA.rows() == 0 || stance.halfSpaceB.size() != stance.halfSpaceA.rows()) {

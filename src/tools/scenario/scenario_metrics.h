@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "perceptive_mpc/locomotion/locomotion_reference.h"
 #include "perceptive_mpc/model/data.h"
 #include "perceptive_mpc/model/model.h"
 #include "pmpc_perception/polygon.h"
@@ -40,6 +41,10 @@ double distanceToConvexPolygon(const perception::Polygon2d& polygon, const Eigen
 /// Distance [m], within the plane of `stance`, from the contact point (projected onto that plane)
 /// to its polygon, or its half-space violation (see PlannedStance); 0 if it has neither.
 double distanceToPlannedPolygon(const PlannedStance& stance, const Eigen::Vector3d& contactPoint);
+
+/// The stances of `plan` the legs stand in at t (the contact phase in progress, with its
+/// foothold half-spaces), for StepTracker: the scenario's controller and the ROS controller_node.
+std::vector<PlannedStance> plannedStancesAt(const locomotion::FootReferences& plan, double t);
 
 /// Deepest penetration [m] (>= 0) of spheres of `radius` at `centers` into the solid terrain.
 double maxSpherePenetration(const std::vector<Eigen::Vector3d>& centers, double radius,
