@@ -98,7 +98,11 @@ void InteriorPointSolver::resize(const OcpQpDims& dims, InteriorPointSettings se
   settings_ = settings;
   dims_ = dims;
   riccati_.resize(dims);
-  riccati_.enableDynamicsCache();
+  // No [B A]' cache (RiccatiSolver::enableDynamicsCache): its 1.8 MB at N 67, nx 48, nu 24 lie
+  // apart from the problem's matrices and push the working set of a solve further beyond L2;
+  // transposing A and B again (prefetched, from the stage just read) is cheaper: bench qp
+  // --box 24 CPU time median 21.6-29.8 ms without vs 23.0-41.9 ms with it (6 alternating runs
+  // each at load 15).
   rhs_.resize(dims);
   step_.resize(dims);
   const int N = dims.horizon();
