@@ -5,10 +5,13 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <random>
 
 #include "../common/malloc_counter.h"  // defines `allocations` (counting malloc)
 #include "ocs2_core/examples/textbook_problems.h"
 #include "ocs2_core/loopshaping/loopshaping.h"
+#include "ocs2_core/qp/interior_point_solver.h"
+#include "ocs2_core/qp/random_ocp_qp.h"
 #include "ocs2_core/sqp/sqp_solver.h"
 
 using namespace ocs2;
@@ -118,5 +121,37 @@ TEST(SqpNoAllocation, TwoThreadsRealTimeIterationAllocatesNothingAfterTheFirst) 
       EXPECT_TRUE(result.success) << tp.name << ": " << result.message;
       EXPECT_EQ(counted, 0) << tp.name << " (repeat " << repeat << ")";
     }
+  }
+}
+
+// The interior point alone on fully boxed random QPs: cold start, iterations, and an active-set
+// completion whose guess needs corrections (attempted at the first iteration, so that its
+// correction solves run) or none (default settings): no allocation after the first solve.
+TEST(SqpNoAllocation, InteriorPointWithActiveSetCorrectionsAllocatesNothingAfterTheFirst) {
+  std::mt19937 rng(3);
+  const int N = 20, nx = 12, nu = 6;
+  OcpQpDims dims = OcpQpDims::uniform(N, nx, nu, 2 * nu);
+  dims.nc[N] = 0;
+  const OcpQp qp = makeRandomOcpQp(dims, rng, nu, 0.3);
+  for (const double completionMu : {1e3, InteriorPointSettings{}.completionMu}) {
+    InteriorPointSettings settings;
+    settings.completionMu = completionMu;
+    InteriorPointSolver solver(dims, settings);
+    InteriorPointProfile profile;
+    solver.setProfile(&profile);
+    OcpQpSolution sol;
+    sol.resize(dims);
+    ASSERT_TRUE(solver.solve(qp, sol).success);  // sizes everything; the profile says what ran
+    EXPECT_TRUE(profile.completed);
+    if (completionMu > 1.0) {
+      EXPECT_GT(profile.completionSolves, profile.completionAttempts) << "no correction ran";
+    }
+    solver.setProfile(nullptr);  // (the profile's own log allocates)
+    const long before = allocations.load();
+    const QpStatus status = solver.solve(qp, sol);
+    const long counted = allocations.load() - before;
+    EXPECT_TRUE(status.success) << status.message;
+    EXPECT_EQ(counted, 0) << "completionMu " << completionMu << ", completion solves "
+                          << profile.completionSolves;
   }
 }
