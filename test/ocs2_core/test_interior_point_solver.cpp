@@ -6,6 +6,7 @@
 #include "ocp_qp_file.h"
 #include "ocs2_core/qp/interior_point_solver.h"
 #include "ocs2_core/qp/random_ocp_qp.h"
+#include "random_box_qp.h"
 
 using namespace ocs2;
 
@@ -283,11 +284,7 @@ namespace {
 /// The bench's problem class (random time-varying dynamics, every input boxed to [-0.5, 0.5])
 /// at N 40, nx 24, nu 12.
 OcpQp fullyBoxedBenchClassQp() {
-  std::mt19937 rng(3);
-  const int N = 40, nx = 24, nu = 12;
-  OcpQpDims dims = OcpQpDims::uniform(N, nx, nu, 2 * nu);
-  dims.nc[N] = 0;
-  return makeRandomOcpQp(dims, rng, nu, 0.5);
+  return test::fullyBoxedRandomQp(3, 40, 24, 12, 0.5);
 }
 
 /// Interior-point solve with `settings` and a profile attached.
@@ -326,11 +323,8 @@ TEST(InteriorPointSolver, ActiveSetCompletionNeedsNoMoreIterationsAndMatchesOrac
 // optimum. (On the general-row problem of the residual test above a cold start fails: see
 // InteriorPointSettings::coldStart.)
 TEST(InteriorPointSolver, ColdAndWarmStartMatchActiveSetOracleWithBoxRows) {
-  std::mt19937 rng(17);
-  const int N = 20, nx = 12, nu = 6;
-  OcpQpDims dims = OcpQpDims::uniform(N, nx, nu, 2 * nu);
-  dims.nc[N] = 0;
-  const OcpQp box = makeRandomOcpQp(dims, rng, nu, 0.3);
+  const OcpQp box = test::fullyBoxedRandomQp(17, 20, 12, 6, 0.3);
+  const OcpQpDims dims = box.dims();
   for (const bool cold : {true, false}) {
     InteriorPointSettings settings;
     settings.coldStartBoxRows = cold;

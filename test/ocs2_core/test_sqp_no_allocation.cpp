@@ -5,14 +5,13 @@
 
 #include <atomic>
 #include <cstdlib>
-#include <random>
 
 #include "../common/malloc_counter.h"  // defines `allocations` (counting malloc)
 #include "ocs2_core/examples/textbook_problems.h"
 #include "ocs2_core/loopshaping/loopshaping.h"
 #include "ocs2_core/qp/interior_point_solver.h"
-#include "ocs2_core/qp/random_ocp_qp.h"
 #include "ocs2_core/sqp/sqp_solver.h"
+#include "random_box_qp.h"
 
 using namespace ocs2;
 using namespace ocs2::examples;
@@ -128,11 +127,8 @@ TEST(SqpNoAllocation, TwoThreadsRealTimeIterationAllocatesNothingAfterTheFirst) 
 // completion whose guess needs corrections (attempted at the first iteration, so that its
 // correction solves run) or none (default settings): no allocation after the first solve.
 TEST(SqpNoAllocation, InteriorPointWithActiveSetCorrectionsAllocatesNothingAfterTheFirst) {
-  std::mt19937 rng(3);
-  const int N = 20, nx = 12, nu = 6;
-  OcpQpDims dims = OcpQpDims::uniform(N, nx, nu, 2 * nu);
-  dims.nc[N] = 0;
-  const OcpQp qp = makeRandomOcpQp(dims, rng, nu, 0.3);
+  const OcpQp qp = test::fullyBoxedRandomQp(3, 20, 12, 6, 0.3);
+  const OcpQpDims dims = qp.dims();
   for (const double completionMu : {1e3, InteriorPointSettings{}.completionMu}) {
     InteriorPointSettings settings;
     settings.completionMu = completionMu;
