@@ -105,7 +105,8 @@ if(CATKIN_ENABLE_TESTING)
     # The stepping-stones launch (lockstep, headless, seed 4, the scenario's operator: scene,
     # start, 0.25 m/s, course holding, stop at the end; perception in the loop) crosses the whole
     # 5.675 m course without a fall and stops on the end platform (28.6 s of sim time). Seeds
-    # 0, 1, 2, 4, 5 cross; 3, 6, 7 fall at 11.9, 17.3, 11.2 s (issue 9: perception on small stones).
+    # 0, 1, 2, 4, 5, 9 cross; 3, 6, 7, 8 fall at 11.9, 17.3, 11.2, 18.4 s (issue 9: perception on
+    # small stones).
     add_rostest(test/ros/stepping_stones_walk.test
                 DEPENDENCIES ${PMPC_ROSTEST_DEPENDENCIES} controller_node)
   endif()

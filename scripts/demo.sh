@@ -14,8 +14,8 @@ cache="${PMPC_CACHE_DIR:-$HOME/.cache/perceptive_mpc}"
 # The launch ends when the scenario's operator is done (2 s after the end of the course);
 # DEMO_DURATION only caps the sim time (default: the scenario's own limit, 39.5 s).
 duration="${DEMO_DURATION:-40}"  # [s of sim time]
-# Seed 4: the lockstep launch crosses the whole 5.675 m course (seeds 0-5 all do, with the
-# scenario's course holding; test/ros/stepping_stones_walk.test).
+# Seed 4: the lockstep launch crosses the whole 5.675 m course with no misstep (so do seeds 0, 1,
+# 2, 5 and 9 with the scenario's course holding; 3, 6, 7, 8 fall; test/ros/stepping_stones_walk.test).
 seed="${DEMO_SEED:-4}"
 port="${PMPC_ROS_PORT:-$((11411 + RANDOM % 500))}"
 summary="$(mktemp /tmp/pmpc_demo_summary.XXXXXX.json)"
