@@ -314,6 +314,10 @@ TEST(ScenarioDefinition, DefaultsCommandsAndBadOptions) {
   options.gait = "gallop";
   EXPECT_DOUBLE_EQ(makeScenario(options).speed, 0.5);
   options.gait = "";
+  // Stairs at the thesis' 0.25 m/s (6.7.2.4; climbing at 0.5 m/s fell).
+  options.name = "stairs";
+  EXPECT_DOUBLE_EQ(makeScenario(options).speed, 0.25);
+  options.name = "flat";
 
   options.name = "stepping_stones";
   options.seed = 3;

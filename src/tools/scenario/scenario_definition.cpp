@@ -21,7 +21,7 @@ const Entry kScenarios[] = {
     {"flat", "trot 0.5 m/s for 10 m on flat hard ground"},
     {"soft_ground", "trot 0.5 m/s for 5 m on the soft ground preset (Table 2.1)"},
     {"stepping_stones", "thesis 5.5 stones (seeded displacements), trot 0.25 m/s, stop at the end"},
-    {"stairs", "18.5 cm rise, 24 cm run, up and down (any --gait)"},
+    {"stairs", "18.5 cm rise, 24 cm run, up and down, trot 0.25 m/s (any --gait)"},
     {"gaps", "gaps of 10, 20 and 30 cm between platforms over a void"},
     {"box", "35 cm box: step up, cross, step down"},
     {"obstacle_course", "stairs, gaps, stepping stones and a box chained; flying trot 0.8 m/s"},
@@ -160,6 +160,14 @@ ScenarioSpec makeScenario(const ScenarioOptions& options) {
     spec.scene = sim::makeTerrain(name, options.seed);
     spec.groundPlaneSteppable = name == "stairs";
     defaultGoal = courseLength(spec.scene);
+    if (name == "stairs") {
+      // Thesis 6.7.2.4: stairs at 0.25 m/s. At 0.5 the front feet climbed two treads per swing,
+      // pitch -0.6 and roll 0.3-0.5 rad before the fall (5.56 s, 1.84 m); at 0.25 all six treads
+      // are climbed (the yaw drifts to 0.4 rad on the way up, and the robot walks off the side
+      // of the landing at 16.02 s, 3.32 m). Holding the course as on the stones did not help
+      // (fell 5.64 s, 1.10 m: RH's touch-down jumped a tread in mid-swing and hit the nose).
+      defaultSpeed = 0.25;
+    }
     if (name == "obstacle_course") {
       // Trot with a flight phase at 0.8 m/s; pace at 0.4 m/s.
       const bool pace = options.gait == "pace";
