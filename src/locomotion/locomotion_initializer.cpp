@@ -1,5 +1,6 @@
 #include "perceptive_mpc/locomotion/locomotion_initializer.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -32,18 +33,26 @@ void LocomotionInitializer::initialize(const std::vector<ocs2::GridNode>& grid,
                                        const ocs2::TargetTrajectories& /*targets*/,
                                        std::vector<ocs2::vector_t>& x,
                                        std::vector<ocs2::vector_t>& u) const {
+  // A cold start (no previous solution, every node Cold) is left to the solver's own guess (x-hat
+  // and the target input): there is no shifted plan to repair. Rewriting it (equal weight shares,
+  // zero swing force) sent the first real-time iterations of the 2 s box plan into another local
+  // plan (a swing collision row held at -13 mm from 0.09 s on, the base 1 cm behind at 0.2 s and
+  // 17 cm at 1.5 s) whose LH knee ends up 5.1 mm inside the box; with the cold start left alone
+  // the knee keeps +4.7 mm (+3.5 mm without the initializer).
+  if (std::any_of(guesses.begin(), guesses.end(),
+                  [](const ocs2::NodeGuess& g) { return g.origin == ocs2::GuessOrigin::Cold; })) {
+    return;
+  }
   const int N = static_cast<int>(grid.size()) - 1;
   auto at = [](int k) { return static_cast<std::size_t>(k); };
-  // Nodes whose guess was planned for another mode (or none): all forces are re-guessed.
+  // Nodes whose guess was planned for another mode: all forces are re-guessed.
   thread_local std::vector<char> modeReset, legReset;
   thread_local std::vector<Eigen::Vector3d> target;  // force filter state per node, one leg
   modeReset.assign(at(N + 1), 0);
   for (int k = 1; k <= N; ++k) {
     const ocs2::NodeGuess& g = guesses[at(k)];
-    modeReset[at(k)] =
-        !grid[at(k)].preEvent &&
-        (g.origin == ocs2::GuessOrigin::Cold ||
-         (g.origin != ocs2::GuessOrigin::Shifted && g.guessMode != grid[at(k)].mode));
+    modeReset[at(k)] = !grid[at(k)].preEvent && g.origin != ocs2::GuessOrigin::Shifted &&
+                       g.guessMode != grid[at(k)].mode;
   }
   legReset.resize(at(N + 1));
   target.resize(at(N + 1));

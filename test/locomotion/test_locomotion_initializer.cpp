@@ -94,3 +94,24 @@ TEST(LocomotionInitializer, ShiftedGuessAtAPairSwitchHasNoForceInSwingAndNoFilte
     }
   }
 }
+
+// A cold start (every node Cold) has no shifted plan to repair: the guess stays as the solver
+// made it, bit for bit. Reference: a copy of the guess taken before the call.
+TEST(LocomotionInitializer, ColdStartIsLeftAsTheSolverMadeIt) {
+  LocomotionSettings settings;
+  const LocomotionProblem p = makeLocomotionProblem(robot(), settings);
+  const LocomotionInitializer initializer(robot()->totalMass * 9.81, p.filter);
+  const ocs2::ModeSchedule modes({0.35, 0.7}, {kLfRh, kRfLh, kLfRh});
+  const std::vector<ocs2::GridNode> grid = ocs2::makeTimeGrid(0.0, 1.0, settings.dt, modes);
+  const int N = static_cast<int>(grid.size()) - 1;
+  std::vector<ocs2::vector_t> x(N + 1, nominalStandingState(p)), u(N + 1);
+  for (int k = 0; k <= N; ++k)
+    u[k] = k < N && !grid[k].preEvent ? Eigen::VectorXd::Constant(24, 0.1) : Eigen::VectorXd();
+  const std::vector<ocs2::NodeGuess> guesses(N + 1);  // origin Cold
+  const auto x0 = x, u0 = u;
+  initializer.initialize(grid, guesses, ocs2::TargetTrajectories(), x, u);
+  for (int k = 0; k <= N; ++k) {
+    EXPECT_EQ(x[k], x0[k]) << "node " << k;
+    EXPECT_EQ(u[k], u0[k]) << "node " << k;
+  }
+}

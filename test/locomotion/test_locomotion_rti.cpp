@@ -27,8 +27,7 @@ struct TrotRun {
 TrotRun trot(double duration, int threads) {
   LocomotionSettings settings;
   settings.threads = threads;
-  // Not the default yet: with it the box plan's knees come 4.9 mm into the box (see
-  // locomotion_initializer.h).
+  // Opt-in (locomotion_initializer.h).
   settings.warmStartInitializer = true;
   LocomotionMpc mpc(robot(), settings, 0.0, makeGait("trot"));
   EXPECT_TRUE(
