@@ -214,10 +214,9 @@ bool RiccatiSolver::factorizeStageClassical(const OcpQp& qp, const RiccatiHessia
   return true;
 }
 
-QpStatus RiccatiSolver::factorize(const OcpQp& qp, const RiccatiHessianTerms* terms,
-                                  const RiccatiRhs* vectors, bool withVectors) {
+void RiccatiSolver::beginFactorization(const OcpQp& qp, const RiccatiHessianTerms* terms,
+                                       const RiccatiRhs* vectors, bool withVectors) {
   const int N = dims_.horizon();
-  QpStatus status;
   std::fill(kValid_.begin(), kValid_.end(), 0);
   if (!dynamicsUnchanged_) {
     // New dynamics: no cached [B A]' is valid (a stage that takes the classical step below does
@@ -236,84 +235,110 @@ QpStatus RiccatiSolver::factorize(const OcpQp& qp, const RiccatiHessianTerms* te
   pExplicit_[N] = 1;
   factorInH_[N] = 0;
   sqrtValid_[N] = semidefiniteFactor(P_[N], L_[N]) ? 1 : 0;
+}
 
-  for (int k = N - 1; k >= 0; --k) {
-    const OcpQpStage& stage = qp.stages[k];
-    const int nx = dims_.nx[k];
-    const int nu = dims_.nu[k];
-    const int nxNext = dims_.nx[k + 1];
-    const int nxu = nu + nx;
-    MatrixMap H = stageHessian(k);
-    if (k > 0) {
-      prefetchStage(qp.stages[k - 1]);
+bool RiccatiSolver::factorizeStage(const OcpQp& qp, const RiccatiHessianTerms* terms,
+                                   const RiccatiRhs* vectors, bool withVectors, int k,
+                                   QpStatus& status) {
+  const OcpQpStage& stage = qp.stages[k];
+  const int nx = dims_.nx[k];
+  const int nu = dims_.nu[k];
+  const int nxNext = dims_.nx[k + 1];
+  const int nxu = nu + nx;
+  MatrixMap H = stageHessian(k);
+  if (k > 0 && prefetchNext_) {
+    prefetchStage(qp.stages[k - 1]);
+  }
+  bool ok = false;
+  const double* haveBAt = nullptr;
+  int haveBAtLd = 0;
+  if (sqrtValid_[k + 1]) {
+    // Square-root step: N = [B A]' L_{k+1}, H = cost + N N', one Cholesky of H gives
+    // Lu, Lxu and L_k (the trailing block is chol(P_k)).
+    // [B A]' per stage when cached (interior point: the dynamics do not change between its
+    // iterations), else in one scratch.
+    const bool cached = !batSlot_.empty();
+    MatrixMap BAtStore = ws_[cached ? batSlot_[k] : batScratch_];
+    auto BAt = BAtStore.topLeftCorner(nxu, nxNext);
+    const int ldBAt = static_cast<int>(BAtStore.outerStride());
+    if (!(dynamicsUnchanged_ && cached && BAtValid_[k])) {
+      if (nu > 0) {
+        kernels::transposeCopy(nxNext, nu, stage.B.data(), static_cast<int>(stage.B.outerStride()),
+                               BAt.data(), ldBAt);
+      }
+      kernels::transposeCopy(nxNext, nx, stage.A.data(), static_cast<int>(stage.A.outerStride()),
+                             BAt.data() + nu, ldBAt);
+      if (cached) {
+        BAtValid_[k] = 1;
+      }
     }
-    bool ok = false;
-    const double* haveBAt = nullptr;
-    int haveBAtLd = 0;
-    if (sqrtValid_[k + 1]) {
-      // Square-root step: N = [B A]' L_{k+1}, H = cost + N N', one Cholesky of H gives
-      // Lu, Lxu and L_k (the trailing block is chol(P_k)).
-      // [B A]' per stage when cached (interior point: the dynamics do not change between its
-      // iterations), else in one scratch.
-      const bool cached = !batSlot_.empty();
-      MatrixMap BAtStore = ws_[cached ? batSlot_[k] : batScratch_];
-      auto BAt = BAtStore.topLeftCorner(nxu, nxNext);
-      const int ldBAt = static_cast<int>(BAtStore.outerStride());
-      if (!(dynamicsUnchanged_ && cached && BAtValid_[k])) {
-        if (nu > 0) {
-          kernels::transposeCopy(nxNext, nu, stage.B.data(),
-                                 static_cast<int>(stage.B.outerStride()), BAt.data(), ldBAt);
-        }
-        kernels::transposeCopy(nxNext, nx, stage.A.data(), static_cast<int>(stage.A.outerStride()),
-                               BAt.data() + nu, ldBAt);
-        if (cached) {
-          BAtValid_[k] = 1;
-        }
-      }
-      haveBAt = BAtStore.data();
-      haveBAtLd = ldBAt;
-      MatrixMap Nfull = ws_[nScratch_];
-      auto Nm = Nfull.topLeftCorner(nxu, nxNext);
-      const Eigen::Ref<const matrix_t> Lnext = lowerFactor(k + 1);
-      kernels::gemmNN(nxu, nxNext, nxNext, 1.0, BAt.data(), ldBAt, Lnext.data(),
-                      static_cast<int>(Lnext.outerStride()), Nm.data(),
-                      static_cast<int>(Nfull.outerStride()), true, true);
-      fillStageCost(stage, terms, k);
-      kernels::syrkLowerNT(nxu, nxNext, 1.0, Nm.data(), static_cast<int>(Nfull.outerStride()),
-                           H.data(), static_cast<int>(H.outerStride()));
-      // Input columns need strictly positive pivots (R + B'PB p.d.); the trailing state block is
-      // chol(P_k), which may be only p.s.d. (zero columns).
-      const int failed =
-          kernels::choleskyLower(nxu, H.data(), static_cast<int>(H.outerStride()), nu);
-      if (failed < 0) {
-        factorInH_[k] = 1;  // L_k is the trailing block of H's factor
-        sqrtValid_[k] = 1;
-        pExplicit_[k] = 0;
-        ok = true;
-      } else if (failed < nu) {
-        ok = false;  // input Hessian not p.d.
-      } else {
-        ok = factorizeStageClassical(qp, terms, k);  // P_k indefinite: stage cost indefinite in x
-      }
+    haveBAt = BAtStore.data();
+    haveBAtLd = ldBAt;
+    MatrixMap Nfull = ws_[nScratch_];
+    auto Nm = Nfull.topLeftCorner(nxu, nxNext);
+    const Eigen::Ref<const matrix_t> Lnext = lowerFactor(k + 1);
+    kernels::gemmNN(nxu, nxNext, nxNext, 1.0, BAt.data(), ldBAt, Lnext.data(),
+                    static_cast<int>(Lnext.outerStride()), Nm.data(),
+                    static_cast<int>(Nfull.outerStride()), true, true);
+    fillStageCost(stage, terms, k);
+    kernels::syrkLowerNT(nxu, nxNext, 1.0, Nm.data(), static_cast<int>(Nfull.outerStride()),
+                         H.data(), static_cast<int>(H.outerStride()));
+    // Input columns need strictly positive pivots (R + B'PB p.d.); the trailing state block is
+    // chol(P_k), which may be only p.s.d. (zero columns).
+    const int failed = kernels::choleskyLower(nxu, H.data(), static_cast<int>(H.outerStride()), nu);
+    if (failed < 0) {
+      factorInH_[k] = 1;  // L_k is the trailing block of H's factor
+      sqrtValid_[k] = 1;
+      pExplicit_[k] = 0;
+      ok = true;
+    } else if (failed < nu) {
+      ok = false;  // input Hessian not p.d.
     } else {
-      ok = factorizeStageClassical(qp, terms, k);
+      ok = factorizeStageClassical(qp, terms, k);  // P_k indefinite: stage cost indefinite in x
     }
-    if (!ok) {
-      status.success = false;
-      status.message =
-          "Riccati: input Hessian R + B'PB is not positive definite at stage " + std::to_string(k);
+  } else {
+    ok = factorizeStageClassical(qp, terms, k);
+  }
+  if (!ok) {
+    status.success = false;
+    status.message =
+        "Riccati: input Hessian R + B'PB is not positive definite at stage " + std::to_string(k);
+    return false;
+  }
+  if (withVectors) {
+    if (vectors) {
+      backwardVectorStep(stage, vectors->q[k], vectors->r[k], vectors->b[k], k, haveBAt, haveBAtLd);
+    } else {
+      backwardVectorStep(stage, stage.q, stage.r, stage.b, k, haveBAt, haveBAtLd);
+    }
+  }
+  return true;
+}
+
+QpStatus RiccatiSolver::factorize(const OcpQp& qp, const RiccatiHessianTerms* terms,
+                                  const RiccatiRhs* vectors, bool withVectors) {
+  QpStatus status;
+  prefetchNext_ = true;
+  beginFactorization(qp, terms, vectors, withVectors);
+  for (int k = dims_.horizon() - 1; k >= 0; --k) {
+    if (!factorizeStage(qp, terms, vectors, withVectors, k, status)) {
       return status;
-    }
-    if (withVectors) {
-      if (vectors) {
-        backwardVectorStep(stage, vectors->q[k], vectors->r[k], vectors->b[k], k, haveBAt,
-                           haveBAtLd);
-      } else {
-        backwardVectorStep(stage, stage.q, stage.r, stage.b, k, haveBAt, haveBAtLd);
-      }
     }
   }
   return status;
+}
+
+void RiccatiSolver::beginStagewiseSolve(const OcpQp& qp) {
+  prefetchNext_ = false;  // stage k - 1 may still be being written by another thread
+  beginFactorization(qp, nullptr, nullptr, true);
+}
+
+bool RiccatiSolver::solveStage(const OcpQp& qp, int k, QpStatus& status) {
+  return factorizeStage(qp, nullptr, nullptr, true, k, status);
+}
+
+void RiccatiSolver::finishStagewiseSolve(const OcpQp& qp, OcpQpSolution& solution) {
+  forwardPass(qp, nullptr, solution);
 }
 
 void RiccatiSolver::backwardVectorStep(const OcpQpStage& stage, const vector_t& q,

@@ -219,6 +219,7 @@ void SqpSolver::resizeForGrid() {
   }
   nodeFinite_.assign(N + 1, 1);
   nodeProjectionOk_.assign(N + 1, 1);
+  nodeStep_.resize(N + 1);
   fullGains_.resize(N + 1);
   if (qp_.stages.size() != static_cast<std::size_t>(N + 1)) {
     qp_.stages.resize(N + 1);
@@ -385,38 +386,131 @@ void SqpSolver::addInequalityViolation(int k, const vector_t& c) {
   }
 }
 
-scalar_t SqpSolver::dualResidual() {
+bool SqpSolver::predictPlainQpDims() {
+  // The sizes assembleQpStage produces: nu - (equality rows) inputs on a regular node with
+  // equalities, none on a pre-event or the terminal node, nx everywhere.
+  const OptimalControlProblem& ocp = *problem_;
+  const int N = static_cast<int>(grid_.size()) - 1;
+  OcpQpDims& dims = qpDims_;
+  dims.nx.assign(N + 1, ocp.stateDim());
+  dims.nu.assign(N + 1, 0);
+  dims.nc.assign(N + 1, 0);
+  for (int k = 0; k < N; ++k) {
+    if (grid_[k].preEvent) {
+      continue;
+    }
+    const StageInfo info{grid_[k].time, grid_[k].mode, targets_};
+    if (countRows(ocp.hardInequalities, info) > 0) {
+      return false;
+    }
+    dims.nu[k] = ocp.inputDim() - countRows(ocp.equalityConstraints, info);
+    if (dims.nu[k] < 0) {
+      return false;  // more equalities than inputs: the projection fails, reported as such
+    }
+  }
+  if (qpSolution_.x.size() != static_cast<std::size_t>(N + 1) || riccati_.dims() != dims) {
+    qpSolution_.resize(dims);
+    riccati_.resize(dims);
+  }
+  if (nodeReadySize_ != N + 1) {
+    nodeReady_ = std::make_unique<std::atomic<char>[]>(static_cast<std::size_t>(N + 1));
+    nodeReadySize_ = N + 1;
+  }
+  for (int k = 0; k <= N; ++k) {
+    nodeReady_[static_cast<std::size_t>(k)].store(0, std::memory_order_relaxed);
+  }
+  overlapNext_ = N;
+  overlapStopped_ = false;
+  overlapStatus_ = QpStatus{};
+  return true;
+}
+
+void SqpSolver::approximateNodeFromTheEnd(int i, int worker) {
+  const int k = static_cast<int>(grid_.size()) - 1 - i;
+  approximateNode(k, worker);
+  if (overlapActive_) {
+    nodeReady_[static_cast<std::size_t>(k)].store(1, std::memory_order_release);
+    if (worker == 0) {
+      advanceOverlappedRiccati();
+    }
+  }
+}
+
+void SqpSolver::advanceOverlappedRiccati() {
+  const int N = static_cast<int>(grid_.size()) - 1;
+  const OcpQpDims& dims = qpDims_;
+  while (!overlapStopped_ && overlapNext_ >= 0 &&
+         nodeReady_[static_cast<std::size_t>(overlapNext_)].load(std::memory_order_acquire)) {
+    const int k = overlapNext_;
+    const OcpQpStage& st = qp_.stages[k];
+    // A failed node is reported after the approximation; a stage of unexpected size (cannot
+    // happen unless a term's row count changes between calls) falls back to the full sweep.
+    const bool sized = st.Q.rows() == dims.nx[k] && st.R.rows() == dims.nu[k] &&
+                       (k == N || (st.A.rows() == dims.nx[k + 1] && st.A.cols() == dims.nx[k] &&
+                                   st.B.cols() == dims.nu[k]));
+    if (!nodeFinite_[k] || !nodeProjectionOk_[k] || !sized) {
+      overlapStopped_ = true;
+      return;
+    }
+    if (k == N) {
+      riccati_.beginStagewiseSolve(qp_);
+    } else if (!riccati_.solveStage(qp_, k, overlapStatus_)) {
+      overlapStopped_ = true;
+      return;
+    }
+    --overlapNext_;
+  }
+}
+
+scalar_t SqpSolver::nodeDualResidual(int k, vector_t& gx) const {
   // Lagrangian of the QP: cost + sum lambda_{k+1}'(A dx + B du + b - dx_{k+1}) - z'(C dw + c);
   // its gradient at dw = 0 is the NLP's (projected) Lagrangian gradient at the current iterate.
   const int N = static_cast<int>(grid_.size()) - 1;
   const OcpQpSolution& sol = qpSolution_;
+  const OcpQpStage& st = qp_.stages[k];
   scalar_t residual = 0.0;
-  vector_t& gx = scratch_[0].vector;
-  for (int k = 0; k <= N; ++k) {
-    const OcpQpStage& st = qp_.stages[k];
-    gx = st.q - sol.lambda[k];
-    if (k < N) {
-      gx.noalias() += st.A.transpose() * sol.lambda[k + 1];
-      if (st.r.size() > 0) {
-        scalar_t gu = 0.0;
-        for (int i = 0; i < st.r.size(); ++i) {
-          scalar_t v = st.r[i] + st.B.col(i).dot(sol.lambda[k + 1]);
-          if (st.c.size() > 0) {
-            v -= st.Cu.col(i).dot(sol.z[k]);
-          }
-          gu = std::max(gu, std::abs(v));
+  gx = st.q - sol.lambda[k];
+  if (k < N) {
+    gx.noalias() += st.A.transpose() * sol.lambda[k + 1];
+    if (st.r.size() > 0) {
+      scalar_t gu = 0.0;
+      for (int i = 0; i < st.r.size(); ++i) {
+        scalar_t v = st.r[i] + st.B.col(i).dot(sol.lambda[k + 1]);
+        if (st.c.size() > 0) {
+          v -= st.Cu.col(i).dot(sol.z[k]);
         }
-        residual = std::max(residual, gu);
+        gu = std::max(gu, std::abs(v));
       }
-    }
-    if (st.c.size() > 0) {
-      gx.noalias() -= st.Cx.transpose() * sol.z[k];
-    }
-    if (gx.size() > 0) {
-      residual = std::max(residual, gx.lpNorm<Eigen::Infinity>());
+      residual = std::max(residual, gu);
     }
   }
+  if (st.c.size() > 0) {
+    gx.noalias() -= st.Cx.transpose() * sol.z[k];
+  }
+  if (gx.size() > 0) {
+    residual = std::max(residual, gx.lpNorm<Eigen::Infinity>());
+  }
   return residual;
+}
+
+void SqpSolver::expandStep(int k, int worker) {
+  // Full-space step, feedback gain and the node's terms of the directional derivative, the step
+  // norm and the dual residual (summed in node order by the caller).
+  const int N = static_cast<int>(grid_.size()) - 1;
+  const RiccatiSolver& ric = useInteriorPoint_ ? interiorPoint_.riccati() : riccati_;
+  NodeStepTerms& terms = nodeStep_[k];
+  dx_[k] = qpSolution_.x[k];
+  if (k < N) {
+    expandProjectedInput(nodes_[k], dx_[k], qpSolution_.u[k], du_[k]);
+    expandProjectedGain(nodes_[k], ric.gain(k), fullGains_[k]);
+    terms.inputDirectional = nodes_[k].cost.dfdu.dot(du_[k]);
+    terms.inputStepSq = du_[k].squaredNorm();
+  } else {
+    du_[k].resize(0);
+  }
+  terms.stateDirectional = nodes_[k].cost.dfdx.dot(dx_[k]);
+  terms.stateStepSq = dx_[k].squaredNorm();
+  terms.dualResidual = nodeDualResidual(k, scratch_[static_cast<std::size_t>(worker)].vector);
 }
 
 MeritPoint SqpSolver::sumMerit(const vector_t& initialDefect) const {
@@ -484,7 +578,12 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
     SqpIterationMetrics metrics;
     // 1-4: discretization, LQ approximation, projection (parallel over nodes).
     auto start = std::chrono::steady_clock::now();
-    pool_.parallelFor(N + 1, [&](int k, int worker) { approximateNode(k, worker); });
+    overlapActive_ = settings_.overlapRiccati && predictPlainQpDims();
+    const bool overlap = overlapActive_;
+    // Nodes from the last one backwards: the Riccati sweep (overlap) can start on the last ones.
+    // (The body captures only `this`: a larger std::function target would be heap-allocated.)
+    pool_.parallelFor(N + 1, [this](int i, int worker) { approximateNodeFromTheEnd(i, worker); });
+    metrics.riccatiStagesOverlapped = overlap ? N - overlapNext_ : 0;
     initialDefect_ = x0 - x_[0];
     const vector_t& initialDefect = initialDefect_;
     const MeritPoint current = sumMerit(initialDefect);
@@ -525,7 +624,7 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
     // 5-6: QP and back substitution.
     start = std::chrono::steady_clock::now();
     // QP sizes of this iteration (in place: no allocation once the grid size is stable).
-    OcpQpDims& dims = qpDims_;
+    OcpQpDims& dims = qpDimsActual_;
     dims.nx.resize(N + 1);
     dims.nu.resize(N + 1);
     dims.nc.resize(N + 1);
@@ -540,18 +639,31 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
     }
     useInteriorPoint_ = hasRows;
     QpStatus qpStatus;
-    if (qpSolution_.x.size() != static_cast<std::size_t>(N + 1) ||
-        (useInteriorPoint_ ? interiorPoint_.riccati().dims() : riccati_.dims()) != dims) {
-      qpSolution_.resize(dims);
-      if (useInteriorPoint_) {
-        interiorPoint_.resize(dims, settings_.interiorPoint);
-      } else {
-        riccati_.resize(dims);
+    qp_.x0 = initialDefect;
+    bool solved = false;
+    if (overlap && !hasRows && dims == qpDims_) {
+      advanceOverlappedRiccati();  // the stages not reached during the approximation
+      if (overlapNext_ < 0 || !overlapStatus_.success) {
+        qpStatus = overlapStatus_;
+        if (qpStatus.success) {
+          riccati_.finishStagewiseSolve(qp_, qpSolution_);
+        }
+        solved = true;
       }
     }
-    qp_.x0 = initialDefect;
-    qpStatus = useInteriorPoint_ ? interiorPoint_.solve(qp_, qpSolution_)
-                                 : riccati_.solve(qp_, qpSolution_);
+    if (!solved) {
+      if (qpSolution_.x.size() != static_cast<std::size_t>(N + 1) ||
+          (useInteriorPoint_ ? interiorPoint_.riccati().dims() : riccati_.dims()) != dims) {
+        qpSolution_.resize(dims);
+        if (useInteriorPoint_) {
+          interiorPoint_.resize(dims, settings_.interiorPoint);
+        } else {
+          riccati_.resize(dims);
+        }
+      }
+      qpStatus = useInteriorPoint_ ? interiorPoint_.solve(qp_, qpSolution_)
+                                   : riccati_.solve(qp_, qpSolution_);
+    }
     metrics.qpIterations = qpStatus.iterations;
     if (!qpStatus.success) {
       result.success = false;
@@ -563,26 +675,26 @@ void SqpSolver::solve(scalar_t t0, const vector_t& x0, scalar_t tf,
       result.timing.totalMs = elapsedMs(startTotal);
       return;
     }
-    const RiccatiSolver& ric = useInteriorPoint_ ? interiorPoint_.riccati() : riccati_;
+    // Per node in parallel (the gains alone are ~1M flops); sums in node order: identical
+    // results for any thread count.
+    pool_.parallelFor(N + 1, [this](int k, int worker) { expandStep(k, worker); });
     scalar_t directional = 0.0;
     scalar_t stepSq = 0.0;
+    scalar_t dual = 0.0;
     for (int k = 0; k <= N; ++k) {
-      dx_[k] = qpSolution_.x[k];
+      const NodeStepTerms& terms = nodeStep_[k];
       if (k < N) {
-        expandProjectedInput(nodes_[k], dx_[k], qpSolution_.u[k], du_[k]);
-        expandProjectedGain(nodes_[k], ric.gain(k), fullGains_[k]);
-        directional += nodes_[k].cost.dfdu.dot(du_[k]);
-        stepSq += du_[k].squaredNorm();
-      } else {
-        du_[k].resize(0);
+        directional += terms.inputDirectional;
+        stepSq += terms.inputStepSq;
       }
-      directional += nodes_[k].cost.dfdx.dot(dx_[k]);
-      stepSq += dx_[k].squaredNorm();
+      directional += terms.stateDirectional;
+      stepSq += terms.stateStepSq;
+      dual = std::max(dual, terms.dualResidual);
     }
     metrics.stepNorm = std::sqrt(stepSq);
     metrics.primalResidual = std::max({metrics.maxDynamicsViolation, metrics.maxEqualityViolation,
                                        metrics.maxInequalityViolation});
-    metrics.dualResidual = dualResidual();
+    metrics.dualResidual = dual;
     const bool kktSatisfied = metrics.primalResidual <= settings_.primalTolerance &&
                               metrics.dualResidual <= settings_.dualTolerance;
     metrics.qpMs = elapsedMs(start);

@@ -172,7 +172,7 @@ int runBenchMpc(const std::vector<std::string>& args) {
   X[4] = scene.start.y();
   X[5] += ground;
   const TwistCommand command{0.5, 0.0, 0.0};
-  std::vector<double> lq, qp, ls, total, cpu, lsEvaluations;
+  std::vector<double> lq, qp, ls, total, cpu, lsEvaluations, overlapped;
   ocs2::MpcUpdate last;
   int failures = 0;
   const auto stats =
@@ -185,10 +185,11 @@ int runBenchMpc(const std::vector<std::string>& args) {
         qp.push_back(last.timing.qpMs);
         ls.push_back(last.timing.lineSearchMs);
         lsEvaluations.push_back(last.lastIteration.lineSearchEvaluations);
+        overlapped.push_back(last.lastIteration.riccatiStagesOverlapped);
         total.push_back(last.timing.totalMs);
       });
   // The per-update vectors also saw the warm-up iterations: keep the timed ones only.
-  for (auto* v : {&lq, &qp, &ls, &total, &cpu, &lsEvaluations})
+  for (auto* v : {&lq, &qp, &ls, &total, &cpu, &lsEvaluations, &overlapped})
     v->erase(v->begin(),
              v->begin() + std::min<std::ptrdiff_t>(parser.getInt("warmup"),
                                                    static_cast<std::ptrdiff_t>(v->size())));
@@ -207,6 +208,8 @@ int runBenchMpc(const std::vector<std::string>& args) {
   result["linesearch_median_ms"] = quantile(ls, 0.5);
   result["linesearch_evaluations_max"] =
       *std::max_element(lsEvaluations.begin(), lsEvaluations.end());
+  // Riccati stages factorized during the LQ approximation (SqpSettings::overlapRiccati).
+  result["riccati_stages_overlapped_median"] = quantile(overlapped, 0.5);
   result["terrain"] = terrainName;
   result["threads"] = threads;
   result["terminal_weight"] = mpc.problem().terminalWeightSource;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "ocs2_core/sqp/sqp_solver.h"
 #include "perceptive_mpc/locomotion/locomotion_problem.h"
 
 using namespace pmpc::locomotion;
@@ -50,4 +51,61 @@ TEST(LocomotionMpc, StandingConvergesToWeightSharedByFourFeet) {
   // height is that plane + h_nom.
   EXPECT_NEAR(xEnd[5], mpc.lastTargets().targets.states.back()[5], 0.01);
   EXPECT_LT(xEnd.segment<6>(6).norm(), 0.02);  // at rest
+}
+
+// SqpSettings::overlapRiccati: the Riccati sweep run stage by stage during the LQ approximation
+// (nodes from the last one backwards) gives bit for bit the SQP of the sweep after the
+// approximation, on the 48-state trot (equality projections, events), 1 and 2 threads.
+TEST(LocomotionMpc, OverlappedRiccatiIsBitIdenticalToTheSweepAfterTheApproximation) {
+  LocomotionSettings settings;
+  settings.threads = 1;
+  LocomotionMpc mpc(robot(), settings, 0.0, makeGait("trot"));
+  const Eigen::VectorXd X = nominalStandingState(mpc.problem());
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_TRUE(mpc.update(0.0, X, TwistCommand{0.5, 0.0, 0.0}).success);
+  }
+  const ocs2::ModeSchedule modes = mpc.lastModeSchedule();
+  const ocs2::TargetTrajectories targets = mpc.lastTargets().targets;
+  const ocs2::Policy guess = mpc.policy();
+  auto solve = [&](bool overlap, int threads, ocs2::SqpResult& result) {
+    ocs2::SqpSettings s;
+    s.dt = settings.dt;
+    s.numThreads = threads;
+    s.maxIterations = 3;
+    s.overlapRiccati = overlap;
+    auto solver = std::make_unique<ocs2::SqpSolver>(mpc.problem().shaped, s);
+    solver->setInitialGuess(guess);
+    solver->solve(0.0, X, settings.horizon, modes, targets, result);
+    return solver;
+  };
+  ocs2::SqpResult reference;
+  const auto sequential = solve(false, 2, reference);
+  ASSERT_TRUE(reference.success) << reference.message;
+  EXPECT_EQ(reference.metrics.front().riccatiStagesOverlapped, 0);
+  for (const int threads : {1, 2}) {
+    ocs2::SqpResult result;
+    const auto overlapped = solve(true, threads, result);
+    ASSERT_TRUE(result.success) << result.message;
+    ASSERT_EQ(result.iterations, reference.iterations);
+    const int stages = static_cast<int>(overlapped->grid().size());
+    for (const auto& m : result.metrics) {
+      // One thread: every stage right after its node; two: at least the last node's.
+      EXPECT_GE(m.riccatiStagesOverlapped, threads == 1 ? stages : 1);
+    }
+    EXPECT_EQ(result.finalCost, reference.finalCost);
+    EXPECT_EQ(result.finalTheta, reference.finalTheta);
+    for (std::size_t i = 0; i < reference.metrics.size(); ++i) {
+      EXPECT_EQ(result.metrics[i].stepNorm, reference.metrics[i].stepNorm);
+      EXPECT_EQ(result.metrics[i].dualResidual, reference.metrics[i].dualResidual);
+    }
+    const ocs2::Policy& a = sequential->policy();
+    const ocs2::Policy& b = overlapped->policy();
+    ASSERT_EQ(a.times.size(), b.times.size());
+    for (std::size_t k = 0; k < a.times.size(); ++k) {
+      EXPECT_EQ(a.states[k], b.states[k]) << k;
+      EXPECT_EQ(a.inputs[k], b.inputs[k]) << k;
+      EXPECT_EQ(a.gains[k], b.gains[k]) << k;
+    }
+    EXPECT_EQ(sequential->valueHessian0(), overlapped->valueHessian0());
+  }
 }

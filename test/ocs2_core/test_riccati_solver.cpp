@@ -262,3 +262,55 @@ TEST(RiccatiSolver, RecordedSegwayNewtonSystems) {
     EXPECT_LT(maxDiff(sol.x, ref.x), 1e-8 * scale) << name;
   }
 }
+
+// The stage-wise form (the SQP's sweep overlapped with its LQ approximation) against the sparse
+// KKT solve, with varying sizes (an event stage, nu = 0) and a singular terminal weight (the
+// classical fallback), and bit for bit against solve(): the same arithmetic in the same order.
+TEST(RiccatiSolver, StagewiseSolveMatchesKktAndSolveBitForBit) {
+  std::mt19937 rng(17);
+  OcpQpDims dims = OcpQpDims::uniform(12, 6, 3);
+  dims.nu[5] = 0;
+  OcpQp qp = makeRandomOcpQp(dims, rng);
+  qp.stages[12].Q.setZero();
+  qp.stages[12].Q(0, 0) = 1.0;
+  RiccatiSolver whole(dims);
+  RiccatiSolver stagewise(dims);
+  OcpQpSolution a;
+  OcpQpSolution b;
+  a.resize(dims);
+  b.resize(dims);
+  ASSERT_TRUE(whole.solve(qp, a).success);
+  QpStatus status;
+  stagewise.beginStagewiseSolve(qp);
+  for (int k = dims.horizon() - 1; k >= 0; --k) {
+    ASSERT_TRUE(stagewise.solveStage(qp, k, status));
+  }
+  stagewise.finishStagewiseSolve(qp, b);
+  EXPECT_TRUE(status.success);
+  const OcpQpSolution ref = test::solveKktWithUmfpack(qp);
+  EXPECT_LT(maxDiff(b.x, ref.x), 1e-9);
+  EXPECT_LT(maxDiff(b.u, ref.u), 1e-9);
+  EXPECT_LT(maxDiff(b.lambda, ref.lambda), 1e-9);
+  for (int k = 0; k <= dims.horizon(); ++k) {
+    EXPECT_EQ(a.x[k], b.x[k]) << k;
+    EXPECT_EQ(a.u[k], b.u[k]) << k;
+    EXPECT_EQ(a.lambda[k], b.lambda[k]) << k;
+    EXPECT_EQ(whole.gain(k), stagewise.gain(k)) << k;
+    EXPECT_EQ(whole.valueHessian(k), stagewise.valueHessian(k)) << k;
+  }
+  // A stage that is not p.d. stops the sweep there with the same message as solve().
+  qp.stages[3].R(0, 0) = -100.0;
+  const QpStatus wholeStatus = whole.solve(qp, a);
+  stagewise.beginStagewiseSolve(qp);
+  int failedAt = -1;
+  QpStatus failed;
+  for (int k = dims.horizon() - 1; k >= 0 && failedAt < 0; --k) {
+    if (!stagewise.solveStage(qp, k, failed)) {
+      failedAt = k;
+    }
+  }
+  EXPECT_FALSE(wholeStatus.success);
+  EXPECT_EQ(failedAt, 3);
+  EXPECT_FALSE(failed.success);
+  EXPECT_EQ(failed.message, wholeStatus.message);
+}

@@ -57,6 +57,16 @@ class RiccatiSolver {
   QpStatus solve(const OcpQp& qp, const RiccatiHessianTerms& terms, const RiccatiRhs& rhs,
                  OcpQpSolution& solution);
 
+  /// solve(qp, solution) stage by stage, for a caller that fills the QP's stages from the last
+  /// one backwards while it solves (the SQP: its LQ approximation of earlier nodes runs on other
+  /// threads meanwhile): beginStagewiseSolve once stage N is filled, solveStage(qp, k) for
+  /// k = N-1, ..., 0 in this order once stage k is filled (false: the Hessian of stage k is not
+  /// p.d., `status` says so; stop there), finishStagewiseSolve once x0 is set. The same
+  /// arithmetic as solve() (bit-identical), without its prefetch of the next stage.
+  void beginStagewiseSolve(const OcpQp& qp);
+  bool solveStage(const OcpQp& qp, int k, QpStatus& status);
+  void finishStagewiseSolve(const OcpQp& qp, OcpQpSolution& solution);
+
   /// Hessian pass: uses A, B, Q, R, S only. Fails if some R_k + B'P B is not p.d.
   QpStatus factorize(const OcpQp& qp);
   /// Vector pass + forward rollout with the last factorization: uses b, q, r, x0. Fills x, u,
@@ -87,6 +97,12 @@ class RiccatiSolver {
   /// Matrix sweep; vectors (if given): also the vector sweep (p_k, k_k) stage by stage.
   QpStatus factorize(const OcpQp& qp, const RiccatiHessianTerms* terms, const RiccatiRhs* vectors,
                      bool withVectors);
+  /// The sweep's terminal stage and its stage k (false: not p.d., message in status).
+  void beginFactorization(const OcpQp& qp, const RiccatiHessianTerms* terms,
+                          const RiccatiRhs* vectors, bool withVectors);
+  bool factorizeStage(const OcpQp& qp, const RiccatiHessianTerms* terms, const RiccatiRhs* vectors,
+                      bool withVectors, int k, QpStatus& status);
+  bool prefetchNext_ = true;  ///< prefetch stage k - 1 while factorizing stage k
   /// p_k and k_k from p_{k+1}; haveBAt: [B_k A_k]' (leading dimension ldBAt) if the square-root
   /// step just formed it. q, r, b: the stage's vectors (the QP's or a RiccatiRhs).
   void backwardVectorStep(const OcpQpStage& stage, const vector_t& q, const vector_t& r,

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <atomic>
+#include <memory>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,6 +48,10 @@ struct SqpSettings {
   scalar_t primalTolerance = 1e-9;
   scalar_t dualTolerance = 1e-9;
   int numThreads = 1;
+  /// Without hard rows: the calling thread runs the QP's Riccati sweep stage by stage while the
+  /// pool still approximates earlier nodes (nodes are approximated from the last one backwards).
+  /// Bit-identical to the sweep after the approximation; off: that sweep (before/after figures).
+  bool overlapRiccati = true;
   LineSearchSettings lineSearch;
   /// theta of the line search and of the convergence tests against theta_min.
   ConstraintMetric constraintMetric = ConstraintMetric::Ocs2;
@@ -76,6 +83,9 @@ struct SqpIterationMetrics {
   StepBranch branch = StepBranch::Rejected;
   int qpIterations = 0;
   int lineSearchEvaluations = 0;  ///< merit evaluations of the step (1 without a line search)
+  /// Riccati stages (of N + 1) factorized during the LQ approximation (overlapRiccati); lqMs
+  /// includes their time, qpMs the rest of the sweep.
+  int riccatiStagesOverlapped = 0;
   scalar_t lqMs = 0.0, qpMs = 0.0, lineSearchMs = 0.0;
 };
 
@@ -141,8 +151,21 @@ class SqpSolver {
   void evaluateNode(int k, int worker, const std::vector<vector_t>& xs,
                     const std::vector<vector_t>& us);
   MeritPoint sumMerit(const vector_t& x0) const;
-  /// Max-abs gradient of the projected QP's Lagrangian at the current iterate (dw = 0).
-  scalar_t dualResidual();
+  /// QP sizes of this iteration from the grid and the constraints' row counts, before the LQ
+  /// approximation (into qpDims_, sizing the Riccati solver); false if the QP has hard rows (the
+  /// interior point runs after the approximation).
+  bool predictPlainQpDims();
+  /// Overlapped Riccati: factorizes the stages whose nodes are approximated, from the last one
+  /// backwards, until a node is not ready (calling thread only).
+  void advanceOverlappedRiccati();
+  /// Body of the parallel LQ approximation: node N - i, then (overlap, calling thread) the sweep.
+  void approximateNodeFromTheEnd(int i, int worker);
+  /// Max-abs gradient of the projected QP's Lagrangian at the current iterate (dw = 0), node k's
+  /// rows (gx: nx scratch).
+  scalar_t nodeDualResidual(int k, vector_t& gx) const;
+  /// dx_k, du_k and the full feedback gain of node k from the QP solution, and its terms of the
+  /// step's sums (nodeStep_[k]).
+  void expandStep(int k, int worker);
   /// Violation of hard rows c >= 0 into the node's sums.
   void addInequalityViolation(int k, const vector_t& c);
   void buildPolicy();
@@ -158,6 +181,22 @@ class SqpSolver {
   std::vector<scalar_t> nodeCost_, nodeDefectSq_, nodeEqualitySq_, nodeDefectMax_, nodeEqualityMax_,
       nodeInequalitySq_, nodeInequalityMax_, nodeMinSoft_;
   std::vector<char> nodeFinite_, nodeProjectionOk_;
+  /// Node terms of the QP step's directional derivative, squared norm and dual residual.
+  struct NodeStepTerms {
+    scalar_t inputDirectional = 0.0, inputStepSq = 0.0, stateDirectional = 0.0, stateStepSq = 0.0,
+             dualResidual = 0.0;
+  };
+  std::vector<NodeStepTerms> nodeStep_;
+  /// Overlapped Riccati (SqpSettings::overlapRiccati): node k's LQ model and QP stage are written
+  /// (release/acquire), the next stage to factorize (N: the terminal one, -1: done), and whether
+  /// the sweep stopped (a node failed or its stage has other sizes than predicted).
+  std::unique_ptr<std::atomic<char>[]> nodeReady_;
+  int nodeReadySize_ = 0;
+  bool overlapActive_ = false;
+  int overlapNext_ = -1;
+  bool overlapStopped_ = false;
+  QpStatus overlapStatus_;
+  OcpQpDims qpDimsActual_;
   struct WorkerScratch {
     DiscretizationWorkspace discretization;
     vector_t vector;
