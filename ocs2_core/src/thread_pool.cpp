@@ -42,16 +42,24 @@ void ThreadPool::workerLoop(int worker) {
       }
       seen = generation_;
       each = eachBody_;
+      if (each == nullptr) {
+        if (!loopOpen_) {
+          continue;  // the caller already ran every index of this loop
+        }
+        ++joinedWorkers_;
+      }
     }
     if (each != nullptr) {
       std::lock_guard<std::mutex> serial(serialMutex_);
       (*each)(worker);
-    } else {
-      runIndices(worker);
-    }
-    {
       std::lock_guard<std::mutex> lock(mutex_);
       if (--busyWorkers_ == 0) {
+        done_.notify_one();
+      }
+    } else {
+      runIndices(worker);
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (--joinedWorkers_ == 0) {
         done_.notify_one();
       }
     }
@@ -73,13 +81,16 @@ void ThreadPool::parallelFor(int n, const std::function<void(int, int)>& body) {
     body_ = &body;
     count_ = n;
     next_.store(0);
-    busyWorkers_ = static_cast<int>(threads_.size());
+    joinedWorkers_ = 0;
+    loopOpen_ = true;
     ++generation_;
   }
   start_.notify_all();
   runIndices(0);
+  // Every index is taken: close the loop to late workers, wait for those still running one.
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [&] { return busyWorkers_ == 0; });
+  loopOpen_ = false;
+  done_.wait(lock, [&] { return joinedWorkers_ == 0; });
   body_ = nullptr;
 }
 

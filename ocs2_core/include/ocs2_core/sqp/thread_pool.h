@@ -14,6 +14,8 @@ namespace ocs2 {
 /// numThreads - 1 workers; `worker` in [0, numThreads) selects per-thread scratch space.
 /// Determinism: each index must write only its own outputs, so results do not depend on the
 /// thread count or on scheduling (reductions are done by the caller in index order).
+/// parallelFor returns as soon as every index is done: it waits only for the workers that took
+/// part, not for workers that were not scheduled in time (a loaded machine).
 class ThreadPool {
  public:
   explicit ThreadPool(int numThreads);
@@ -40,7 +42,12 @@ class ThreadPool {
   std::mutex serialMutex_;  ///< serializes runOnEachWorker bodies
   int count_ = 0;
   std::atomic<int> next_{0};
-  int busyWorkers_ = 0;
+  int busyWorkers_ = 0;  ///< runOnEachWorker: workers still to run the body
+  /// parallelFor: workers inside runIndices, and whether the loop still admits workers (closed
+  /// once the caller has run out of indices: a worker that wakes later skips the loop instead of
+  /// making the caller wait until the scheduler runs it).
+  int joinedWorkers_ = 0;
+  bool loopOpen_ = false;
   long generation_ = 0;
   bool stop_ = false;
 };
