@@ -15,6 +15,7 @@ set(PMPC_PERCEPTION_SOURCES
   perception/src/planar_region.cpp
   perception/src/ransac_planes.cpp
   perception/src/plane_segmentation.cpp
+  perception/src/step_aware_components.cpp
   perception/src/convex_region.cpp
   perception/src/signed_distance_field.cpp
   perception/src/fork_join_workers.cpp
@@ -43,6 +44,7 @@ pmpc_add_gtest(test_perception_map
 
 pmpc_add_gtest(test_perception_segmentation
   SOURCES test/perception/test_plane_segmentation.cpp
+          test/perception/test_step_aware_components.cpp
   LIBS pmpc_perception)
 
 pmpc_add_gtest(test_perception_convex_region

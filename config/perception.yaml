@@ -24,6 +24,7 @@ segmentation:             # eq. (6.3) and boundaries
   max_normal_std: 0.025   # sigma_n [m]
   min_normal_z: 0.87      # 30 deg
   min_cells: 4            # N
+  max_step: 0.0           # height step that breaks connectivity (beyond the slope on both sides) [m]; 0 = plain labelling (thesis). 0.02: stones 164 -> 187/200 (segment stones) but ScenarioWalking.BoxUpAndDown falls
   margin: 0.04            # inward shrink where the region allows [m]
   contour_upsampling: 4   # contours traced on a k-times finer mask
   ransac:                 # for connected regions failing (6.3)

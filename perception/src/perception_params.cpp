@@ -38,6 +38,7 @@ PerceptionParams readParams(const config::ConfigNode& root) {
   p.segmentation.maxNormalStdDev = segmentation.getDouble("max_normal_std", {0.0, 1.0});
   p.segmentation.minNormalZ = segmentation.getDouble("min_normal_z", {0.0, 1.0});
   p.segmentation.minCells = segmentation.getInt("min_cells", {3, 1e6});
+  p.segmentation.maxStep = segmentation.getDouble("max_step", {0.0, 1.0});
   p.segmentation.margin = segmentation.getDouble("margin", {0.0, 1.0});
   p.segmentation.contourUpsampling = segmentation.getInt("contour_upsampling", {1, 8});
   const config::ConfigNode ransac = segmentation.child("ransac");

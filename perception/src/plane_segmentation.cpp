@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "pmpc_perception/plane_fit.h"
+#include "pmpc_perception/step_aware_components.h"
 
 namespace pmpc::perception {
 
@@ -82,7 +83,8 @@ class Segmenter {
       for (const int index : inliers) {
         planeCells.push_back(cells[static_cast<std::size_t>(index)]);
       }
-      for (const std::vector<int>& piece : connectedPieces(planeCells)) {
+      for (const std::vector<int>& piece :
+           stepAwarePieces(height_, planeCells, params_.maxStep, marker_)) {
         if (static_cast<int>(piece.size()) < params_.minCells) {
           continue;
         }
@@ -92,47 +94,6 @@ class Segmenter {
         }
       }
     }
-  }
-
-  /// 4-connected pieces of a set of cells (flood fill over a cell-set marker).
-  std::vector<std::vector<int>> connectedPieces(const std::vector<int>& cells) {
-    marker_.resize(static_cast<std::size_t>(grid_.cellCount()), 0);
-    for (const int k : cells) {
-      marker_[static_cast<std::size_t>(k)] = 1;
-    }
-    std::vector<std::vector<int>> pieces;
-    std::vector<int> stack;
-    for (const int seed : cells) {
-      if (marker_[static_cast<std::size_t>(seed)] != 1) {
-        continue;
-      }
-      std::vector<int> piece;
-      stack.assign(1, seed);
-      marker_[static_cast<std::size_t>(seed)] = 2;
-      while (!stack.empty()) {
-        const int k = stack.back();
-        stack.pop_back();
-        piece.push_back(k);
-        const int r = k / grid_.cols;
-        const int c = k % grid_.cols;
-        const int neighbours[4][2] = {{r - 1, c}, {r + 1, c}, {r, c - 1}, {r, c + 1}};
-        for (const auto& n : neighbours) {
-          if (!grid_.isValid(n[0], n[1])) {
-            continue;
-          }
-          const int nk = n[0] * grid_.cols + n[1];
-          if (marker_[static_cast<std::size_t>(nk)] == 1) {
-            marker_[static_cast<std::size_t>(nk)] = 2;
-            stack.push_back(nk);
-          }
-        }
-      }
-      pieces.push_back(std::move(piece));
-    }
-    for (const int k : cells) {
-      marker_[static_cast<std::size_t>(k)] = 0;
-    }
-    return pieces;
   }
 
   void accept(const std::vector<int>& cells, const PlaneFit& fit) {
@@ -265,21 +226,10 @@ class Segmenter {
   std::vector<std::uint8_t> marker_;
 };
 
-}  // namespace
-
-SegmentationResult segmentPlanes(const GridGeometry& grid, const Layer& height,
-                                 const Layer& steppability, const PlaneSegmentationParams& params) {
-  grid.validate();
-  if (height.rows() != grid.rows || height.cols() != grid.cols ||
-      steppability.rows() != grid.rows || steppability.cols() != grid.cols) {
-    throw std::invalid_argument("segmentPlanes: height/steppability layers do not match the grid");
-  }
-  SegmentationResult result;
-  result.labels = Layer::Constant(grid.rows, grid.cols, -1.0F);
-  result.steppability = steppability;
-  if (grid.empty()) {
-    return result;
-  }
+/// The thesis' labelling (6.3.2): OpenCV 4-connected components of the steppable cells, each in
+/// scan order.
+std::vector<std::vector<int>> plainComponents(const GridGeometry& grid, const Layer& height,
+                                              const Layer& steppability) {
   cv::Mat mask(grid.rows, grid.cols, CV_8U);
   for (int r = 0; r < grid.rows; ++r) {
     for (int c = 0; c < grid.cols; ++c) {
@@ -298,6 +248,36 @@ SegmentationResult segmentPlanes(const GridGeometry& grid, const Layer& height,
       }
     }
   }
+  return components;
+}
+
+std::vector<std::vector<int>> stepAwareComponentsOf(const Layer& height, const Layer& steppability,
+                                                    double maxStep) {
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(steppability.size()));
+  for (Eigen::Index k = 0; k < steppability.size(); ++k) {
+    mask[static_cast<std::size_t>(k)] = steppability.data()[k] > 0.5F ? 1 : 0;
+  }
+  return stepAwareComponents(height, mask, maxStep);
+}
+
+}  // namespace
+
+SegmentationResult segmentPlanes(const GridGeometry& grid, const Layer& height,
+                                 const Layer& steppability, const PlaneSegmentationParams& params) {
+  grid.validate();
+  if (height.rows() != grid.rows || height.cols() != grid.cols ||
+      steppability.rows() != grid.rows || steppability.cols() != grid.cols) {
+    throw std::invalid_argument("segmentPlanes: height/steppability layers do not match the grid");
+  }
+  SegmentationResult result;
+  result.labels = Layer::Constant(grid.rows, grid.cols, -1.0F);
+  result.steppability = steppability;
+  if (grid.empty()) {
+    return result;
+  }
+  const std::vector<std::vector<int>> components =
+      params.maxStep > 0.0 ? stepAwareComponentsOf(height, steppability, params.maxStep)
+                           : plainComponents(grid, height, steppability);
   Segmenter segmenter(grid, height, params, result);
   for (const std::vector<int>& cells : components) {
     segmenter.processComponent(cells);

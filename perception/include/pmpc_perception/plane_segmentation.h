@@ -13,8 +13,11 @@ struct PlaneSegmentationParams {
   double maxNormalStdDev = 0.025;  ///< planarity sigma_n [m], eq. (6.3)
   double minNormalZ = 0.87;        ///< planarity n_z (30 deg), eq. (6.3)
   int minCells = 4;                ///< planarity N, eq. (6.3)
-  double margin = 0.04;            ///< boundary shrink [m] where the region allows it
-  int contourUpsampling = 4;       ///< contour traced on a k-times finer mask (k >= 1)
+  /// Neighbouring cells whose heights differ by more than this are not connected [m]
+  /// (stepAwareComponents); 0 = plain connected components (thesis).
+  double maxStep = 0.0;
+  double margin = 0.04;       ///< boundary shrink [m] where the region allows it
+  int contourUpsampling = 4;  ///< contour traced on a k-times finer mask (k >= 1)
   RansacParams ransac;
 };
 
