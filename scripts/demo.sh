@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `make demo`: ANYmal C crosses the stepping stones (stepping_stones.launch with controller_node),
-# with rviz when a display exists, headless otherwise, and prints a short summary at the end
+# with rviz when a display exists (lockstep unless DEMO_MODE=realtime), headless otherwise, and prints a short summary at the end
 # (distance, steps, missteps, MPC timing) from the JSON controller_node writes on shutdown.
 #
 #   scripts/demo.sh                         # after `make build`
@@ -35,15 +35,19 @@ if ! catkin_find --first-only perceptive_mpc controller_node > /dev/null 2>&1; t
   controller=false
   log "controller_node is not built: the robot only stands (sim_node's fallback)"
 fi
-if [[ -n "${DISPLAY:-}" || "$controller" == false ]]; then
-  # Watching: real time with rviz.
-  view=(rviz:="$([[ -n "${DISPLAY:-}" ]] && echo true || echo false)" mode:=realtime)
-  log "display '${DISPLAY:-}': real time, $duration s of sim time"
-else
-  # Headless: lockstep (deterministic, as fast as the machine allows).
-  view=(rviz:=false mode:=lockstep)
-  log "no display: headless lockstep run of $duration s of sim time"
+# Lockstep by default, also with rviz: on this 2-core class of machine the real-time MPC (15 ms
+# median next to rviz's software rendering) misses most 10 ms updates and the robot fell 2.8 s in
+# (seed 4, xvfb-run, session 5). Lockstep runs slower than real time but is the deterministic run
+# the rostest checks. DEMO_MODE=realtime for the real-time stack.
+mode="${DEMO_MODE:-lockstep}"
+[[ "$mode" == lockstep || "$mode" == realtime ]] || { log "DEMO_MODE must be lockstep or realtime, not '$mode'"; exit 2; }
+if [[ "$controller" == false ]]; then
+  mode=realtime  # sim_node's standing fallback has no controller to step in lockstep with
 fi
+rviz=false
+[[ -n "${DISPLAY:-}" ]] && rviz=true
+view=(rviz:="$rviz" mode:="$mode")
+log "display '${DISPLAY:-}': rviz $rviz, $mode, at most $duration s of sim time"
 rc=0
 # shellcheck disable=SC2086
 roslaunch -p "$port" perceptive_mpc stepping_stones.launch controller:="$controller" seed:="$seed" \
